@@ -1,0 +1,1 @@
+"""Collision models: each module states one model's equations and solves them."""

@@ -1,0 +1,186 @@
+"""The result of one collision: histories and the summary derived from them.
+
+Every model returns a :class:`Collision`. Quantities are dimensionless with the
+scales of ``docs/models.md``: lengths (``S``, ``alpha``, films) in ``S0``, time in
+``S0/v0``, velocity in ``v0``, force in ``F0 = 6 pi eta v0 R*^2 / S0``. ``v`` is
+the approach velocity (``dS/dt = -v``), so a separating motion has ``v < 0``.
+
+When the collision was set up from physical inputs, :attr:`Collision.scales`
+holds the SI scales and :meth:`Collision.summary_si` converts the summary.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+#: A collision counts as a rebound when the largest separating velocity exceeds
+#: this fraction of the impact velocity. Below it the separating motion is an
+#: elastic creep that no experiment resolves as a bounce.
+REBOUND_THRESHOLD = 1e-3
+
+
+@dataclass(frozen=True)
+class Scales:
+    """SI scales of a dimensionless collision (all floats, SI units)."""
+
+    S0: float  #: initial gap, m
+    v0: float  #: impact velocity, m/s
+    R: float  #: reduced radius R*, m
+    m: float  #: reduced mass m*, kg
+    E: float  #: contact modulus E*, Pa
+    eta: float  #: viscosity, Pa s
+
+    @property
+    def t0(self) -> float:
+        """Time scale ``S0 / v0`` in s."""
+        return self.S0 / self.v0
+
+    @property
+    def F0(self) -> float:
+        """Force scale ``6 pi eta v0 R*^2 / S0`` in N."""
+        return 6.0 * np.pi * self.eta * self.v0 * self.R**2 / self.S0
+
+
+@dataclass
+class Collision:
+    """History and outcome of one collision (dimensionless).
+
+    Attributes
+    ----------
+    model, St, eps, options
+        The model name, the Stokes number (eq. 28), the elasticity parameter
+        (eq. 29) and the model's own constants (``ck`` for ``lat``, ...).
+    t, S, v, force, alpha, film
+        Histories: time, separation of the undeformed surfaces, approach
+        velocity, force (positive pushes apart), centre-line deformation and
+        central film thickness ``S + alpha`` (or the computed ``H(0)``).
+    min_film
+        Minimum film thickness over the radius at each time (equal to ``film``
+        for models with a flat inner region).
+    restitution_at_S0
+        Separating velocity over ``v0`` once the spheres are back at ``S0``;
+        ``None`` when suction holds them before ``S0``.
+    status
+        ``"ok"`` or a sentence saying why the history ended early.
+    extra
+        Model-specific histories (e.g. ``min_film_radius``).
+    """
+
+    model: str
+    St: float
+    eps: float
+    options: dict
+    t: np.ndarray
+    S: np.ndarray
+    v: np.ndarray
+    force: np.ndarray
+    alpha: np.ndarray
+    film: np.ndarray
+    restitution_at_S0: float | None
+    status: str = "ok"
+    min_film: np.ndarray | None = None
+    extra: dict = field(default_factory=dict)
+    profiles: object | None = None
+    scales: Scales | None = None
+
+    def __post_init__(self):
+        if self.min_film is None:
+            self.min_film = self.film
+
+    # -- summary ---------------------------------------------------------
+    @property
+    def restitution(self) -> float:
+        """Largest separating velocity over ``v0`` (the paper's definition)."""
+        return float(max(0.0, -np.min(self.v)))
+
+    @property
+    def rebound(self) -> bool:
+        """Whether the restitution exceeds :data:`REBOUND_THRESHOLD`."""
+        return self.restitution > REBOUND_THRESHOLD
+
+    @property
+    def escaped(self) -> bool:
+        """Whether the spheres get back to the initial separation ``S0``."""
+        return self.restitution_at_S0 is not None
+
+    @property
+    def max_deformation(self) -> float:
+        """Largest centre-line deformation ``alpha`` (units of ``S0``)."""
+        return float(np.max(self.alpha))
+
+    @property
+    def min_gap(self) -> float:
+        """Smallest film thickness anywhere, at any time (units of ``S0``)."""
+        return float(np.min(self.min_film))
+
+    @property
+    def t_closest_approach(self) -> float:
+        """Time at which ``S`` is smallest."""
+        return float(self.t[np.argmin(self.S)])
+
+    @property
+    def t_rebound(self) -> float | None:
+        """Time of the largest separating velocity; ``None`` without rebound."""
+        if not self.rebound:
+            return None
+        return float(self.t[np.argmin(self.v)])
+
+    def summary(self) -> dict:
+        """The outcome as a JSON-ready dict (dimensionless)."""
+        out = {"model": self.model, "St": self.St, "eps": self.eps}
+        out.update(self.options)
+        out.update(
+            restitution=self.restitution,
+            restitution_at_S0=self.restitution_at_S0,
+            rebound=self.rebound,
+            escaped=self.escaped,
+            max_deformation=self.max_deformation,
+            min_gap=self.min_gap,
+            t_closest_approach=self.t_closest_approach,
+            t_rebound=self.t_rebound,
+            status=self.status,
+        )
+        if "min_film_radius" in self.extra:
+            out["min_gap_radius"] = float(
+                self.extra["min_film_radius"][np.argmin(self.min_film)]
+            )
+        return out
+
+    def summary_si(self) -> dict:
+        """The summary in SI units; requires :attr:`scales`."""
+        if self.scales is None:
+            raise ValueError("this collision was not set up from physical inputs")
+        sc = self.scales
+        s = self.summary()
+        vsep = lambda e: None if e is None else e * sc.v0  # noqa: E731
+        out = {
+            "separating_velocity_m_s": vsep(s["restitution"]),
+            "separating_velocity_at_S0_m_s": vsep(s["restitution_at_S0"]),
+            "max_deformation_m": s["max_deformation"] * sc.S0,
+            "min_gap_m": s["min_gap"] * sc.S0,
+            "t_closest_approach_s": s["t_closest_approach"] * sc.t0,
+            "t_rebound_s": None if s["t_rebound"] is None else s["t_rebound"] * sc.t0,
+            "max_force_N": float(np.max(self.force)) * sc.F0,
+        }
+        if "min_gap_radius" in s:
+            out["min_gap_radius_m"] = s["min_gap_radius"] * np.sqrt(sc.R * sc.S0)
+        return out
+
+    def history_table(self) -> tuple[list[str], np.ndarray]:
+        """Column names (with units) and the history as a 2-D array.
+
+        Dimensionless columns always; SI columns too when :attr:`scales` is set.
+        """
+        cols = [self.t, self.S, self.v, self.force, self.alpha, self.film]
+        names = ["t [S0/v0]", "S [S0]", "v [v0]", "force [F0]", "alpha [S0]", "film [S0]"]
+        if self.min_film is not self.film:
+            cols.append(self.min_film)
+            names.append("min_film [S0]")
+        if self.scales is not None:
+            sc = self.scales
+            cols += [self.t * sc.t0, self.S * sc.S0, self.v * sc.v0,
+                     self.force * sc.F0, self.alpha * sc.S0, self.film * sc.S0]
+            names += ["t [s]", "S [m]", "v [m/s]", "force [N]", "alpha [m]", "film [m]"]
+        return names, np.column_stack(cols)

@@ -1,0 +1,63 @@
+"""Rigid-sphere lubrication, eq. (7): ``F = 6 pi eta R*^2 v / S``.
+
+Dimensionless (``S`` in ``S0``, ``v`` in ``v0``, force in ``F0``) the force is
+``F = V / S`` and ``dV/dT = -F/St``, ``dS/dT = -V``, so ``dV/dS = 1/(St S)``:
+
+    V(S) = V1 + ln(S/S1) / St                                   (closed form)
+
+and, with ``u = V``, ``S = S1 exp(St (u - V1))``, ``dT = -dS/u``:
+
+    T(V) = T1 + St S1 exp(-St V1) [Ei(St V1) - Ei(St V)]
+
+with ``Ei`` the exponential integral. From ``S1 = 1, V1 = 1`` the spheres
+approach forever and stop at ``S = exp(-St)``: the model never rebounds. A
+separating motion (``V1 < 0``) is slowed by suction (``F < 0``) and stops at
+``S = S1 exp(-St V1)``; it reaches ``S = 1`` only if that is beyond 1.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.special import expi
+
+from ..trajectory import Collision
+
+#: The history of a motion that only stops asymptotically ends when the speed
+#: has fallen to this fraction of ``v0``.
+REST_SPEED = 1e-6
+
+
+def velocity(S, St, S1=1.0, V1=1.0):
+    """Closed-form ``V(S)`` of the rigid model through ``(S1, V1)``."""
+    return V1 + np.log(np.asarray(S) / S1) / St
+
+
+def segment(St, S1, V1, T1, V_end, n=400):
+    """Closed-form rigid trajectory from ``(T1, S1, V1)`` until ``V = V_end``.
+
+    ``V`` is sampled with a spacing that is geometric towards ``V_end`` so that
+    the slow end of the motion is resolved. Returns ``(T, S, V, F)``.
+    """
+    # Sample w = |V - V_end| geometrically from |V1 - V_end| down to 1e-12 of it.
+    w0 = abs(V1 - V_end)
+    w = w0 * np.geomspace(1.0, 1e-12, n)
+    w = np.concatenate([w[:-1], [0.0]])
+    V = V_end + np.sign(V1 - V_end) * w
+    S = S1 * np.exp(St * (V - V1))
+    T = T1 + St * S1 * np.exp(-St * V1) * (expi(St * V1) - expi(St * V))
+    return T, S, V, V / S
+
+
+def solve(St: float, eps: float) -> Collision:
+    """The rigid-sphere collision from ``S = 1, V = 1`` (eq. 7).
+
+    ``eps`` plays no part; it is kept so that every model takes the same case.
+    The history ends when ``V = REST_SPEED``, at ``S = exp(-St (1 - REST_SPEED))``.
+    """
+    T, S, V, F = segment(St, 1.0, 1.0, 0.0, REST_SPEED)
+    return Collision(
+        model="rigid", St=St, eps=eps, options={},
+        t=T, S=S, v=V, force=F, alpha=np.zeros_like(S), film=S,
+        restitution_at_S0=None,
+        status="stick: the spheres approach S = exp(-St) and never rebound",
+    )

@@ -1,3 +1,108 @@
-"""Placeholder replaced below."""
-def collide(*a, **k):
-    raise NotImplementedError
+"""``collide``: one collision, from ``(St, eps)`` or from physical inputs."""
+
+from __future__ import annotations
+
+import inspect
+import math
+
+from .params import InputError, PhysicalCase, physical_case, positive
+from .trajectory import Collision
+
+
+def _solver(model: str):
+    if model == "rigid":
+        from .models.rigid import solve
+    elif model == "lat":
+        from .models.lat import solve
+    elif model == "ehd":
+        from .models.ehd import solve
+    else:
+        raise InputError(f"model: unknown '{model}' (known: {', '.join(MODELS)})")
+    return solve
+
+
+#: Model names accepted by :func:`collide`.
+MODELS = ("rigid", "lat", "ehd")
+
+_PHYSICAL = ("radius", "velocity", "gap", "material", "fluid", "viscosity", "E", "nu",
+             "density", "radius2", "material2", "wall")
+
+
+def _check_options(model: str, solve, options: dict) -> None:
+    sig = inspect.signature(solve)
+    known = [p for p in sig.parameters if p not in ("St", "eps")]
+    for key, value in options.items():
+        if key not in known:
+            hint = f" (options of '{model}': {', '.join(known)})" if known else f" ('{model}' takes none)"
+            raise InputError(f"{key}: not an option of model '{model}'{hint}")
+        if isinstance(value, float) and not math.isfinite(value):
+            raise InputError(f"{key} must be finite, got {value!r}")
+    if model == "lat" and "ck" in options:
+        ck = options["ck"]
+        if not (isinstance(ck, (int, float)) and math.isfinite(ck) and 0.0 < ck <= 0.5):
+            raise InputError(f"ck must lie in (0, 0.5], got {ck!r}")
+        options["ck"] = float(ck)
+
+
+def collide(St: float | None = None, eps: float | None = None, *, model: str = "lat",
+            case: PhysicalCase | None = None, **options) -> Collision:
+    """Compute one collision.
+
+    Parameters
+    ----------
+    St, eps : float
+        Stokes number (eq. 28) and elasticity parameter (eq. 29). Leave them
+        out when the collision is given by physical inputs.
+    model : {"rigid", "lat", "ehd"}
+        ``rigid``: eq. (7); ``lat``: the closed form, eqs. (10) and (27);
+        ``ehd``: the full elastohydrodynamic solution (Davis et al. 1986).
+    case : PhysicalCase, optional
+        Physical inputs (see :func:`ehdcollide.params.physical_case`).
+    **options
+        Model options (``ck`` for ``lat``, default 0.25; solver settings), or
+        physical inputs by keyword: ``radius``, ``velocity``, ``gap``,
+        ``material``, ``fluid``, ``viscosity``, ``E``, ``nu``, ``density``,
+        ``radius2``, ``material2``, ``wall`` (strings with units accepted).
+
+    Returns
+    -------
+    Collision
+        With :attr:`Collision.scales` set when the inputs were physical.
+
+    Raises
+    ------
+    InputError
+        A one-line message naming the bad parameter.
+    """
+    physical = {k: options.pop(k) for k in _PHYSICAL if k in options}
+    if physical:
+        if case is not None:
+            raise InputError("case: give either a PhysicalCase or physical keywords, not both")
+        for needed in ("radius", "velocity", "gap"):
+            if needed not in physical:
+                raise InputError(f"{needed}: required with physical inputs")
+        case = physical_case(
+            radius=physical["radius"], velocity=physical["velocity"], gap=physical["gap"],
+            fluid_name=physical.get("fluid", "water"), viscosity=physical.get("viscosity"),
+            material_name=physical.get("material"), E=physical.get("E"), nu=physical.get("nu"),
+            density=physical.get("density"), radius2=physical.get("radius2"),
+            material2=physical.get("material2"), wall=bool(physical.get("wall", False)),
+        )
+    if case is not None:
+        if St is not None or eps is not None:
+            raise InputError("St/eps: give either St and eps or physical inputs, not both")
+        St, eps = case.St, case.eps
+    if St is None or eps is None:
+        raise InputError("St and eps: both are required (or give physical inputs)")
+    St, eps = positive(St, "St"), positive(eps, "eps")
+    solve = _solver(model)
+    _check_options(model, solve, options)
+    try:
+        result = solve(St, eps, **options)
+    except InputError:
+        raise
+    except ValueError as exc:  # a model's own check of its settings
+        raise InputError(str(exc).splitlines()[0]) from exc
+    if case is not None:
+        result.scales = case.scales
+    return result

@@ -64,6 +64,10 @@ class Collision:
         ``None`` when suction holds them before ``S0``.
     status
         ``"ok"`` or a sentence saying why the history ended early.
+    warnings
+        Sentences on outputs that are less certain than usual (an output
+        that is bounded rather than resolved, a case outside the model's
+        resolved range). Empty when there is nothing to say.
     extra
         Model-specific histories (e.g. ``min_film_radius``).
     """
@@ -80,6 +84,7 @@ class Collision:
     film: np.ndarray
     restitution_at_S0: float | None
     status: str = "ok"
+    warnings: list = field(default_factory=list)
     min_film: np.ndarray | None = None
     extra: dict = field(default_factory=dict)
     profiles: object | None = None
@@ -141,6 +146,7 @@ class Collision:
             t_closest_approach=self.t_closest_approach,
             t_rebound=self.t_rebound,
             status=self.status,
+            warnings=list(self.warnings),
         )
         if "min_film_radius" in self.extra:
             out["min_gap_radius"] = float(

@@ -107,11 +107,16 @@ def _jac(t, u, k, ck, St, A_end=0.0):
 
 #: The integration ends when ``alpha`` has relaxed to this fraction of
 #: ``alpha0``. The velocity still to be gained is below
-#: ``k alpha^(5/2) / (St |v|)``, about 1e-25 of the elastic energy scale; going
+#: ``k alpha^(5/2) / (St |v|)``, about 1e-20 alpha0/St; going
 #: on to ``alpha = 0`` exactly would run into a singular point when the
 #: undeformed surfaces still overlap (``S < 0``): there ``h``, ``alpha`` and
 #: ``S`` vanish together and ``d ln h/dt ~ v/alpha`` diverges.
-RELAXED = 1e-10
+RELAXED = 1e-8
+
+
+def _velocity_left(A, V, k, St):
+    """Bound on the velocity still to be gained while ``alpha`` relaxes from ``A``."""
+    return k * max(A, 0.0) ** 2.5 / (St * abs(V))
 
 
 def _relaxed(t, u, k, ck, St, A_end):
@@ -155,13 +160,17 @@ def solve(St: float, eps: float, ck: float = DEFAULT_CK, rtol: float = 1e-10) ->
         _rhs, (0.0, t_max), u0, method="Radau", rtol=rtol, atol=atol,
         jac=_jac, events=_relaxed, args=(k, ck, St, RELAXED * A0), dense_output=False,
     )
-    if sol.status < 0:
-        raise RuntimeError(f"LAT integration failed for St={St}, eps={eps}: {sol.message}")
     t, (A, V, y, D) = sol.t, sol.y
     status = "ok"
     if sol.status == 1:  # deformation relaxed: end exactly on the event
         t = np.append(t, sol.t_events[0][0])
         A, V, y, D = (np.append(a, b) for a, b in zip((A, V, y, D), sol.y_events[0][0]))
+    elif sol.status < 0 and V[-1] < 0 and _velocity_left(A[-1], V[-1], k, St) < 1e-12:
+        # The step size collapsed on the singular approach to alpha = 0 (see
+        # RELAXED) after the rebound velocity had converged: accept the state.
+        pass
+    elif sol.status < 0:
+        raise RuntimeError(f"LAT integration failed for St={St}, eps={eps}: {sol.message}")
     else:
         status = f"the deformation had not relaxed by t = {t_max:g} S0/v0"
     h = np.exp(y)
@@ -169,8 +178,17 @@ def solve(St: float, eps: float, ck: float = DEFAULT_CK, rtol: float = 1e-10) ->
     F = k * np.maximum(A, 0.0) ** 1.5
     We = 0.4 * k * np.maximum(A, 0.0) ** 2.5
     restitution_at_S0 = None
-    if sol.status == 1 and V[-1] < 0.0:
-        # The rigid phase starts from the film left when alpha has relaxed.
+    warnings = []
+    if status == "ok" and S[-1] <= 0.0:
+        # Singular end (see RELAXED): the film closes with the deformation.
+        warnings.append(
+            f"the film closes as the deformation relaxes (S + alpha = {h[-1]:.1e} S0 "
+            "while the undeformed surfaces still overlap): min_gap is an upper bound, "
+            "and the rigid suction from a closed film holds the spheres, so there is "
+            "no restitution_at_S0 (it would depend on a roughness cut-off)"
+        )
+    elif status == "ok" and V[-1] < 0.0:
+        # The rigid phase (eq. 7, with suction) starts from the film left.
         S[-1] = h[-1]
         v_at_1 = rigid.velocity(1.0, St, S[-1], V[-1])
         escaped = v_at_1 < 0.0
@@ -191,6 +209,6 @@ def solve(St: float, eps: float, ck: float = DEFAULT_CK, rtol: float = 1e-10) ->
     return Collision(
         model="lat", St=St, eps=eps, options={"ck": ck},
         t=t, S=S, v=V, force=F, alpha=A, film=h,
-        restitution_at_S0=restitution_at_S0, status=status,
+        restitution_at_S0=restitution_at_S0, status=status, warnings=warnings,
         extra={"dissipated": D, "elastic_energy": We},
     )

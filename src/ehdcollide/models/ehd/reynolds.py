@@ -1,0 +1,174 @@
+"""The coupled system: finite-volume Reynolds equation + elasticity + motion.
+
+Unknowns ``y = (Pi_0 .. Pi_N, X, V)`` on the nodes of :class:`~.grid.Grid`.
+The film (eqs. 1-2, dimensionless) is linear in ``y``:
+
+    H_i = X + rho_i^2/2 + eps (E Pi)_i                      (E: kernel.elastic_matrix)
+
+and the equations, written as ``d q(y)/dT = g(y)`` with ``q`` linear, are
+
+* Reynolds (eq. 4) on the control volume of node ``i < N``
+  ``dH_i/dT = (Q_{i+1/2} - Q_{i-1/2}) / (12 A_i)``,
+  ``Q_{i+1/2} = rho_{i+1/2} H_{i+1/2}^3 (Pi_{i+1} - Pi_i)/(rho_{i+1} - rho_i)``,
+  ``H_{i+1/2} = (H_i + H_{i+1})/2``, ``Q_{-1/2} = 0`` (symmetry, dPi/drho = 0 at 0);
+* far-field condition at the truncation radius: ``Pi_N = 3 V / H_N^2``
+  (the outer, rigid-like solution ``Pi ~ 3V/H^2``; algebraic row);
+* motion (eq. 3): ``dX/dT = -V``, ``dV/dT = -F/St`` with (eq. 5)
+  ``F = (1/3) Int_0^inf Pi rho drho = (1/3)(w_F . Pi + Pi_N H_N)``: piecewise-linear
+  ``Pi`` on the grid plus the tail ``Pi = Pi_N (H_N/H)^2``,
+  ``H = H_N + (rho^2 - rho_N^2)/2``, beyond ``rho_N``.
+
+:class:`System` evaluates the residual of an implicit step
+``c q(y) - r - g(y)`` (``c = c0/h`` of the BDF formula, ``r`` the history part)
+and its exact Jacobian, and the diagnostics used by the energy balance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["System"]
+
+
+class System:
+    """Discrete DSH equations on one grid (see the module docstring)."""
+
+    def __init__(self, grid, E: np.ndarray, St: float, eps: float):
+        self.grid = grid
+        self.St = float(St)
+        self.eps = float(eps)
+        self.rho = grid.rho
+        self.n = grid.n
+        self.r2h = 0.5 * grid.rho**2
+        self.epsE = self.eps * E
+        self.area = grid.area
+        self.cface = grid.face / np.diff(grid.rho)  # rho_f / drho
+        self.wF = grid.wforce / 3.0
+        self.size = self.n + 2
+        # d q / d y: constant (q linear)
+        n = self.n
+        M = np.zeros((self.size, self.size))
+        M[: n - 1, :n] = self.epsE[: n - 1]
+        M[: n - 1, n] = 1.0
+        M[n, n] = 1.0
+        M[n + 1, n + 1] = 1.0
+        self.M = M
+
+    # -- pieces ------------------------------------------------------------
+    def film(self, y: np.ndarray) -> np.ndarray:
+        """``H`` at the nodes (eq. 2 with eq. 1)."""
+        n = self.n
+        return y[n] + self.r2h + self.epsE @ y[:n]
+
+    def q(self, y: np.ndarray, H: np.ndarray | None = None) -> np.ndarray:
+        n = self.n
+        if H is None:
+            H = self.film(y)
+        out = np.empty(self.size)
+        out[: n - 1] = H[:-1]
+        out[n - 1] = 0.0
+        out[n] = y[n]
+        out[n + 1] = y[n + 1]
+        return out
+
+    def force(self, y: np.ndarray, H: np.ndarray) -> float:
+        n = self.n
+        return float(self.wF @ y[:n] + y[n - 1] * H[-1] / 3.0)
+
+    def g(self, y: np.ndarray, H: np.ndarray) -> np.ndarray:
+        """Right-hand sides (rows < N: Reynolds; N: far field; then X, V)."""
+        n = self.n
+        Pi, X, V = y[:n], y[n], y[n + 1]
+        Hf = 0.5 * (H[:-1] + H[1:])
+        Q = self.cface * Hf**3 * np.diff(Pi)
+        out = np.empty(self.size)
+        div = Q.copy()
+        div[1:] -= Q[:-1]
+        out[: n - 1] = div / (12.0 * self.area[:-1])
+        out[n - 1] = 0.0
+        out[n] = -V
+        out[n + 1] = -self.force(y, H) / self.St
+        return out
+
+    def residual(self, y: np.ndarray, c: float, r: np.ndarray):
+        """``c q(y) - r - g(y)`` with the far-field row ``Pi_N - 3V/H_N^2``; also ``H``."""
+        H = self.film(y)
+        res = c * self.q(y, H) - r - self.g(y, H)
+        n = self.n
+        res[n - 1] = y[n - 1] - 3.0 * y[n + 1] / H[-1] ** 2
+        return res, H
+
+    def jac_g(self, y: np.ndarray, H: np.ndarray) -> np.ndarray:
+        """``-d(residual)/dy`` without the ``c M`` part, i.e. ``dg/dy`` (far-field row:
+        minus its derivative)."""
+        n, N1 = self.n, self.n - 1
+        Pi, V = y[:n], y[n + 1]
+        Hf = 0.5 * (H[:-1] + H[1:])
+        cf = self.cface * Hf**3  # dQ/dPi
+        qh = self.cface * 1.5 * Hf**2 * np.diff(Pi)  # dQ/dH_k = dQ/dH_{k+1}
+        inv = 1.0 / (12.0 * self.area[:-1])
+        # tridiagonal coefficients of div_i (i < N) in Pi and in H
+        cm = np.concatenate([[0.0], cf[:-1]])  # cf_{i-1}
+        hm = np.concatenate([[0.0], qh[:-1]])
+        pl, pd, pu = cm * inv, -(cf + cm) * inv, cf * inv
+        hl, hd, hu = -hm * inv, (qh - hm) * inv, qh * inv
+        J = np.zeros((self.size, self.size))
+        ii = np.arange(N1)
+        J[ii, ii] += pd
+        J[ii, ii + 1] += pu
+        J[ii[1:], ii[1:] - 1] += pl[1:]
+        eE = self.epsE
+        JH = hd[:, None] * eE[:N1] + hu[:, None] * eE[1:n]
+        JH[1:] += hl[1:, None] * eE[: N1 - 1]
+        J[:N1, :n] += JH
+        J[:N1, n] = hl + hd + hu
+        # far-field row, as -d/dy of (Pi_N - 3V/H_N^2)
+        HN = H[-1]
+        J[N1, :n] = -6.0 * V / HN**3 * eE[-1]
+        J[N1, N1] -= 1.0
+        J[N1, n] = -6.0 * V / HN**3
+        J[N1, n + 1] = 3.0 / HN**2
+        # motion
+        J[n, n + 1] = -1.0
+        dF = self.wF.copy()
+        dF[-1] += HN / 3.0
+        dF += Pi[-1] / 3.0 * eE[-1]
+        J[n + 1, :n] = -dF / self.St
+        J[n + 1, n] = -Pi[-1] / 3.0 / self.St
+        return J
+
+    # -- diagnostics ---------------------------------------------------------
+    def dissipation_rate(self, y: np.ndarray, H: np.ndarray) -> float:
+        """Viscous dissipation, units F0 v0: ``(1/36) Int H^3 (dPi/drho)^2 rho drho``.
+
+        Midpoint rule on the cells with the face film ``H_{i+1/2}``, plus the far-field
+        tail ``Pi = 3 V_e/H^2`` (``V_e = Pi_N H_N^2/3``), integrated exactly.
+        """
+        n = self.n
+        Pi = y[:n]
+        Hf = 0.5 * (H[:-1] + H[1:])
+        core = np.sum(self.cface * Hf**3 * np.diff(Pi) ** 2) / 36.0
+        HN = H[-1]
+        Ve = Pi[-1] * HN**2 / 3.0
+        cN = HN - self.r2h[-1]
+        return float(core + Ve**2 * (2.0 / HN - cN / HN**2))
+
+    def elastic_energy(self, y: np.ndarray, H: np.ndarray) -> float:
+        """Stored elastic energy, units F0 S0: ``(1/6) Int Pi w rho drho`` (trapezoid)."""
+        n = self.n
+        Pi = y[:n]
+        w = H - y[n] - self.r2h
+        a, b = self.rho[:-1], self.rho[1:]
+        f = Pi * w * self.rho
+        core = np.sum(0.5 * (f[:-1] + f[1:]) * (b - a)) / 6.0
+        # tail: Pi ~ Pi_N (H_N/H)^2, w ~ w_N rho_N/rho
+        tail = Pi[-1] * w[-1] * self.rho[-1] * H[-1] ** 2 * _int_inv_H2(H[-1], self.r2h[-1]) / 6.0
+        return float(core + tail)
+
+
+def _int_inv_H2(HN: float, uN: float) -> float:
+    """``Int_{rho_N}^inf drho / H^2`` with ``H = HN + (rho^2 - rho_N^2)/2`` (~ 1/(3 uN^... ))."""
+    # for rho_N >> sqrt(|c|): H ~ rho^2/2, integral ~ 4/(3 rho_N^3)
+    rN = np.sqrt(2.0 * uN)
+    c = HN - uN
+    return 4.0 / (3.0 * rN**3) * (1.0 - 1.2 * c / uN)

@@ -27,11 +27,6 @@ class Profiles:
     Pi: np.ndarray
     attrs: dict = field(default_factory=dict)
 
-    @property
-    def w(self) -> np.ndarray:
-        """Deformation ``H - X - rho^2/2`` is not stored; see ``Collision.S``."""
-        raise AttributeError("w needs X(t): use H - S[:, None] - rho**2/2")
-
     def at(self, time: float) -> tuple[np.ndarray, np.ndarray]:
         """``(H, Pi)`` at the saved time nearest ``time``."""
         k = int(np.argmin(np.abs(self.t - time)))

@@ -1,0 +1,344 @@
+"""Full elastohydrodynamic collision (Davis, Serayssol & Hinch 1986): ``solve``.
+
+Equations (paper eqs. 1-5, dimensionless as in ``docs/ehd.md``)::
+
+    H = X + rho^2/2 + w,   w = eps Int_0^inf Pi(z) z/(z+rho) K(4 rho z/(rho+z)^2) dz
+    dH/dT = (1/(12 rho)) d/drho (rho H^3 dPi/drho)
+    dX/dT = -V,  dV/dT = -F/St,  F = (1/3) Int_0^inf Pi rho drho
+
+Sign convention: ``w > 0`` when the pressure pushes the surfaces apart, so the
+film is ``H = X + rho^2/2 + w``; ``S = X`` is the separation of the undeformed
+surfaces and the centre-line deformation is ``alpha = w(0) > 0``, the central
+film ``H(0) = X + alpha``. ``V > 0`` is approach; a separating motion has ``V < 0``.
+
+Start: ``X = 1``, ``V = 1`` and the rigid pressure ``Pi = 3/(1 + rho^2/2)^2``
+(its deformation is included in ``H`` from the first instant).
+
+Outcome. After closest approach (``V`` first ``< 0``) the run continues while
+the spheres separate and stops at the first of
+
+* ``X`` back at 1: ``restitution_at_S0 = -V`` there (quadratic interpolation);
+* ``V >= 0`` again, suction has stopped the separation: ``restitution_at_S0 = None``;
+* rest: past the peak of the separating velocity (``-V < peak/2``) with
+  ``|V| < v_rest`` (default ``1e-4 = REBOUND_THRESHOLD/10``): ``None`` too.
+
+The restitution is ``Collision.restitution`` = largest separating velocity
+(the peak is located by quadratic interpolation of the step history and
+inserted as an interpolated history point). A *stick* is a run whose largest
+separating velocity stays below ``REBOUND_THRESHOLD`` and which ends at rest
+or with ``V >= 0`` again (the spheres have come to rest). Runs that reach
+``T_max``/``max_steps``, lose Newton convergence, close the film, or fail the
+a-posteriori checks (energy balance, grid resolution, contact inside the fine
+grid) say so in ``Collision.status`` and issue a ``warnings.warn``.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from functools import lru_cache
+
+import numpy as np
+
+from ...trajectory import REBOUND_THRESHOLD, Collision
+from .grid import hertz_radius, make_grid
+from .integrator import BDF2, StepFailure
+from .kernel import elastic_matrix
+from .profiles import Profiles
+from .reynolds import System
+
+__all__ = ["solve", "DEFAULTS", "build_system"]
+
+#: Default settings (converged: see docs/ehd.md).
+DEFAULTS = dict(
+    n_grid=200,  # cells of the radial grid
+    rtol=1e-5,  # local error tolerance (relative on H, absolute on X, V)
+    rho_max=30.0,  # truncation radius (units sqrt(R* S0))
+    fine_factor=1.6,  # uniform region [0, fine_factor * A_H]
+    fine_fraction=0.6,  # share of the cells in the uniform region
+    rho_f_min=0.6,  # smallest uniform region
+    v_rest=1e-4,  # |V| below which the spheres count as at rest (after the peak)
+    T_max=None,  # time limit; None: 60 + 2 St
+    max_steps=20000,
+    save_profiles=True,
+)
+
+_TOL_ENERGY = 0.01  # a-posteriori energy-balance error that triggers a warning
+
+
+def _check(name, value, integer=False):
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise ValueError(f"{name} must be a number, got {value!r}")
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"{name} must be finite and > 0, got {value!r}")
+    if integer and int(value) != value:
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+
+
+@lru_cache(maxsize=8)
+def _cached_matrix(key):
+    rho = np.frombuffer(key, dtype=float)
+    E = elastic_matrix(rho)
+    E.setflags(write=False)
+    return E
+
+
+def build_system(St, eps, n_grid, rho_max, fine_factor, fine_fraction, rho_f_min):
+    """Grid, kernel matrix (cached per grid) and :class:`System` for one case."""
+    rho_f = max(rho_f_min, fine_factor * hertz_radius(St, eps))
+    rho_f = min(rho_f, 0.5 * rho_max)
+    grid = make_grid(int(n_grid), rho_f, rho_max, fine_fraction)
+    E = _cached_matrix(grid.rho.tobytes())
+    return System(grid, E, St, eps)
+
+
+def initial_state(sys: System) -> np.ndarray:
+    """Rigid solution at ``X = V = 1``: ``Pi = 3/(1 + rho^2/2)^2``."""
+    y = np.empty(sys.size)
+    y[: sys.n] = 3.0 / (1.0 + sys.r2h) ** 2
+    y[sys.n] = 1.0
+    y[sys.n + 1] = 1.0
+    return y
+
+
+def _quad_extremum(t, v):
+    """Vertex of the parabola through three points ``(t, v)`` (clipped to the bracket)."""
+    t0, t1, t2 = t
+    A = np.array([[1, t0, t0**2], [1, t1, t1**2], [1, t2, t2**2]])
+    c = np.linalg.solve(A, v)
+    if c[2] == 0:
+        return t1
+    return float(np.clip(-c[1] / (2 * c[2]), t0, t2))
+
+
+def _lagrange(ts, ys, t):
+    out = 0.0
+    for j, tj in enumerate(ts):
+        L = 1.0
+        for k, tk in enumerate(ts):
+            if k != j:
+                L *= (t - tk) / (tj - tk)
+        out = out + L * ys[j]
+    return out
+
+
+def solve(St: float, eps: float, **settings) -> Collision:
+    """Solve the DSH collision for Stokes number ``St`` and elasticity ``eps``.
+
+    Settings (keyword only; defaults in :data:`DEFAULTS`): ``n_grid`` cells,
+    ``rtol`` time tolerance, ``rho_max`` truncation radius, ``fine_factor``,
+    ``fine_fraction``, ``rho_f_min`` (grid, see :mod:`.grid`), ``v_rest``
+    (rest criterion), ``T_max``, ``max_steps``, ``save_profiles``.
+
+    Returns a :class:`~ehdcollide.trajectory.Collision` with ``model="ehd"``;
+    ``extra`` holds ``min_film_radius``, ``energy`` (kinetic, elastic,
+    dissipated histories), ``energy_error`` and solver statistics;
+    ``profiles`` a :class:`~.profiles.Profiles` (every accepted step).
+    """
+    _check("St", St)
+    _check("eps", eps)
+    unknown = set(settings) - set(DEFAULTS)
+    if unknown:
+        raise ValueError(f"unknown setting(s): {', '.join(sorted(unknown))}")
+    opt = dict(DEFAULTS)
+    opt.update(settings)
+    for k in ("n_grid", "max_steps"):
+        _check(k, opt[k], integer=True)
+    for k in ("rtol", "rho_max", "fine_factor", "fine_fraction", "rho_f_min", "v_rest"):
+        _check(k, opt[k])
+    if opt["fine_fraction"] >= 1:
+        raise ValueError(f"fine_fraction must be < 1, got {opt['fine_fraction']!r}")
+    if opt["n_grid"] < 20:
+        raise ValueError(f"n_grid must be >= 20, got {opt['n_grid']!r}")
+    if opt["T_max"] is None:
+        opt["T_max"] = 60.0 + 2.0 * float(St)
+    _check("T_max", opt["T_max"])
+    St, eps = float(St), float(eps)
+    opt = {k: (int(v) if k in ("n_grid", "max_steps") else v) for k, v in opt.items()}
+
+    sys = build_system(St, eps, opt["n_grid"], opt["rho_max"], opt["fine_factor"],
+                       opt["fine_fraction"], opt["rho_f_min"])
+    n = sys.n
+    rtol = float(opt["rtol"])
+    y = initial_state(sys)
+
+    def err_vec(y, H):
+        return np.concatenate([H, y[n:]])
+
+    def err_scale(y, H):
+        return np.concatenate([rtol * np.abs(H), [rtol, rtol]])
+
+    def newton_scale(y):
+        s = np.full(y.size, rtol)
+        s[:n] = rtol * max(1.0, float(np.max(np.abs(y[:n]))))
+        return s
+
+    integ = BDF2(sys, y, rtol, h0=1e-4, err_vec=err_vec, err_scale=err_scale,
+                 newton_scale=newton_scale)
+
+    rec = _Recorder(sys, opt["save_profiles"])
+    rec.add(0.0, y, integ.H)
+    status = "ok"
+    e_at_S0 = None
+    phase = "approach"
+    peak = 0.0
+    peak_idx = None
+    while True:
+        if integ.n_steps >= opt["max_steps"] or integ.t >= opt["T_max"]:
+            status = (f"time limit reached (T={integ.t:.4g}, {integ.n_steps} steps) "
+                      f"in phase '{phase}' before an outcome")
+            break
+        try:
+            t, y, H = integ.step()
+        except StepFailure as exc:
+            status = f"solver failure: {exc}"
+            break
+        rec.add(t, y, H)
+        X, V = y[n], y[n + 1]
+        if not np.all(H > 0):
+            status = f"film closed (H <= 0) at T={t:.4g}: out of the resolved range"
+            break
+        if phase == "approach":
+            if V < 0:
+                phase = "separating"
+        if phase == "separating":
+            if -V > peak:
+                peak = -V
+                peak_idx = len(rec.t) - 1
+            if X >= 1.0:
+                e_at_S0 = rec.value_at_X1()
+                break
+            if V >= 0:
+                break
+            if -V < 0.5 * peak and -V < opt["v_rest"]:
+                break
+    rec.insert_peak(peak_idx)
+    out = rec.finish()
+
+    # a-posteriori checks
+    notes = []
+    E0 = out["E_tot"][0]
+    energy_err = float(np.max(np.abs(out["E_tot"] - E0)) / (0.5 * St))
+    if energy_err > _TOL_ENERGY:
+        notes.append(f"energy balance off by {100 * energy_err:.2g}% of St/2 (under-resolved)")
+    r_min = out["min_film_radius"]
+    if np.max(r_min) > sys.grid.rho_f:
+        notes.append(f"film minimum at rho={np.max(r_min):.3g} outside the uniform grid "
+                     f"(rho_f={sys.grid.rho_f:.3g})")
+    jump = rec.max_pressure_jump
+    if jump > 0.25:
+        notes.append(f"pressure changes by {100 * jump:.0f}% of its peak between grid "
+                     "nodes (under-resolved)")
+    if status != "ok" or notes:
+        status = "; ".join(([status] if status != "ok" else []) + notes)
+        warnings.warn(f"ehd St={St:g} eps={eps:g}: {status}", RuntimeWarning, stacklevel=2)
+
+    options = {k: v for k, v in opt.items()}
+    extra = {
+        "min_film_radius": r_min,
+        "energy": {k: out[k] for k in ("E_kin", "E_el", "E_diss", "E_tot")},
+        "energy_error": energy_err,
+        "max_pressure_jump": jump,
+        "stats": dict(steps=integ.n_steps, rejected=integ.n_rejected, newton=integ.n_newton,
+                      jacobians=integ.n_jac, factorizations=integ.n_lu),
+        "rho_f": sys.grid.rho_f,
+    }
+    prof = None
+    if opt["save_profiles"]:
+        prof = Profiles(rho=sys.rho.copy(), t=out["pt"], H=out["pH"], Pi=out["pPi"],
+                        attrs=dict(model="ehd", St=St, eps=eps, **{k: v for k, v in options.items()
+                                                                    if v is not None}))
+    return Collision(
+        model="ehd", St=St, eps=eps, options=options, t=out["t"], S=out["X"], v=out["V"],
+        force=out["F"], alpha=out["alpha"], film=out["H0"], restitution_at_S0=e_at_S0,
+        status=status, min_film=out["Hmin"], extra=extra, profiles=prof,
+    )
+
+
+class _Recorder:
+    """Histories at every accepted step, energy bookkeeping (trapezoid in time)."""
+
+    def __init__(self, sys, save_profiles):
+        self.s = sys
+        self.save = save_profiles
+        self.t, self.X, self.V, self.F, self.alpha, self.H0 = [], [], [], [], [], []
+        self.Hmin, self.rmin, self.Eel, self.D = [], [], [], []
+        self.pt, self.pH, self.pPi = [], [], []
+        self.max_pressure_jump = 0.0
+        nf = int(np.searchsorted(sys.rho, sys.grid.rho_f))
+        self.nf = nf
+
+    def add(self, t, y, H):
+        s, n = self.s, self.s.n
+        Pi = y[:n]
+        self.t.append(t)
+        self.X.append(y[n])
+        self.V.append(y[n + 1])
+        self.F.append(s.force(y, H))
+        self.alpha.append(H[0] - y[n])
+        self.H0.append(H[0])
+        k = int(np.argmin(H))
+        hm, rm = H[k], s.rho[k]
+        if 0 < k < n - 1:  # parabola through the three nodes
+            r0, r1, r2 = s.rho[k - 1: k + 2]
+            h0, h1, h2 = H[k - 1: k + 2]
+            d1, d2 = (h1 - h0) / (r1 - r0), (h2 - h1) / (r2 - r1)
+            c2 = (d2 - d1) / (r2 - r0)
+            if c2 > 0:
+                rv = 0.5 * (r0 + r1) - d1 / (2 * c2)
+                rv = min(max(rv, r0), r2)
+                hm = min(h1, h0 + d1 * (rv - r0) + c2 * (rv - r0) * (rv - r1))
+                rm = rv
+        self.Hmin.append(hm)
+        self.rmin.append(rm)
+        self.Eel.append(s.elastic_energy(y, H))
+        self.D.append(s.dissipation_rate(y, H))
+        pmax = np.max(np.abs(Pi))
+        if pmax > 0:
+            self.max_pressure_jump = max(self.max_pressure_jump,
+                                         float(np.max(np.abs(np.diff(Pi[: self.nf + 1]))) / pmax))
+        if self.save:
+            self.pt.append(t)
+            self.pH.append(H.copy())
+            self.pPi.append(Pi.copy())
+
+    def value_at_X1(self):
+        """``-V`` where ``X`` crosses 1, quadratic interpolation in the last three steps."""
+        ts, Xs, Vs = self.t[-3:], self.X[-3:], self.V[-3:]
+        lo, hi = ts[-2], ts[-1]
+        for _ in range(60):  # bisection on the interpolant
+            mid = 0.5 * (lo + hi)
+            if _lagrange(ts, Xs, mid) >= 1.0:
+                hi = mid
+            else:
+                lo = mid
+        return float(-_lagrange(ts, Vs, 0.5 * (lo + hi)))
+
+    def insert_peak(self, k):
+        """Insert the interpolated extremum of ``V`` near step ``k`` into the histories."""
+        if k is None or k == 0 or k >= len(self.t) - 1:
+            return
+        ts = self.t[k - 1: k + 2]
+        tp = _quad_extremum(ts, np.array(self.V[k - 1: k + 2]))
+        if tp in ts:
+            return
+        j = k if tp < ts[1] else k + 1
+        for name in ("X", "V", "F", "alpha", "H0", "Hmin", "rmin", "Eel", "D"):
+            lst = getattr(self, name)
+            lst.insert(j, float(_lagrange(ts, lst[k - 1: k + 2], tp)))
+        self.t.insert(j, tp)
+
+    def finish(self):
+        a = {k: np.asarray(getattr(self, k)) for k in
+             ("t", "X", "V", "F", "alpha", "H0", "Hmin", "Eel", "D")}
+        St = self.s.St
+        Ekin = 0.5 * St * a["V"] ** 2
+        Ed = np.concatenate([[0.0], np.cumsum(0.5 * (a["D"][1:] + a["D"][:-1]) * np.diff(a["t"]))])
+        out = dict(t=a["t"], X=a["X"], V=a["V"], F=a["F"], alpha=a["alpha"], H0=a["H0"],
+                   Hmin=a["Hmin"], min_film_radius=np.asarray(self.rmin),
+                   E_kin=Ekin, E_el=a["Eel"], E_diss=Ed, E_tot=Ekin + a["Eel"] + Ed)
+        if self.save:  # profiles at the accepted steps (not at the inserted peak)
+            out["pt"] = np.asarray(self.pt)
+            out["pH"] = np.asarray(self.pH)
+            out["pPi"] = np.asarray(self.pPi)
+        return out

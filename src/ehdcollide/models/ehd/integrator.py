@@ -6,8 +6,8 @@ algebraic). The step from ``T_n`` to ``T_{n+1} = T_n + h`` (``omega = h/h_{n-1}`
     [c0 q_{n+1} - (1+omega) q_n + omega^2/(1+omega) q_{n-1}] / h = g(y_{n+1}),
     c0 = (1+2 omega)/(1+omega),
 
-is solved by Newton with the matrix ``(c0/h) M - dg/dy``, LU-factored with one
-BLAS thread and kept over steps while Newton converges (it is refreshed when an
+is solved by Newton with the matrix ``(c0/h) M - dg/dy``, LU-factored (the
+caller limits BLAS to one thread, see :func:`.solver.solve`) and kept over steps while Newton converges (it is refreshed when an
 iteration contracts slowly, and refactored when ``c0/h`` drifts by more than
 30 %). The local error is estimated from the third divided difference of the
 last four solutions, ``err = y''' h^2 (h + h_{n-1}) / (6 c0)``, and measured in
@@ -19,7 +19,6 @@ from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import lu_factor, lu_solve
-from threadpoolctl import threadpool_limits
 
 __all__ = ["BDF2", "StepFailure"]
 
@@ -64,14 +63,12 @@ class BDF2:
         self.lu = None
 
     def _factor(self, c):
-        with threadpool_limits(1):
-            self.lu = lu_factor(c * self.s.M - self.Jg, check_finite=False)
+        self.lu = lu_factor(c * self.s.M - self.Jg, check_finite=False)
         self.c_lu = c
         self.n_lu += 1
 
     def _solve(self, r):
-        with threadpool_limits(1):
-            return lu_solve(self.lu, r, check_finite=False)
+        return lu_solve(self.lu, r, check_finite=False)
 
     # -- one step --------------------------------------------------------------------
     def _coeffs(self, h):

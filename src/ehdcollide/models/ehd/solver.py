@@ -176,6 +176,28 @@ def solve(St: float, eps: float, **settings) -> Collision:
     integ = BDF2(sys, y, rtol, h0=1e-4, err_vec=err_vec, err_scale=err_scale,
                  newton_scale=newton_scale)
 
+    with _one_blas_thread():
+        out, status, e_at_S0, integ = _run(sys, integ, opt, y)
+    return _finish(sys, integ, opt, St, eps, out, status, e_at_S0)
+
+
+_CONTROLLER = None
+
+
+def _one_blas_thread():
+    """``threadpool_limits(1)`` for the whole run: threaded OpenBLAS on small dense
+    LUs is far slower on a loaded machine. The controller is built once (building
+    it scans the loaded libraries, which costs ~1 ms)."""
+    global _CONTROLLER
+    if _CONTROLLER is None:
+        from threadpoolctl import ThreadpoolController
+
+        _CONTROLLER = ThreadpoolController()
+    return _CONTROLLER.limit(limits=1, user_api="blas")
+
+
+def _run(sys, integ, opt, y):
+    n = sys.n
     rec = _Recorder(sys, opt["save_profiles"])
     rec.add(0.0, y, integ.H)
     status = "ok"
@@ -214,6 +236,11 @@ def solve(St: float, eps: float, **settings) -> Collision:
                 break
     rec.insert_peak(peak_idx)
     out = rec.finish()
+    out["jump"] = rec.max_pressure_jump
+    return out, status, e_at_S0, integ
+
+
+def _finish(sys, integ, opt, St, eps, out, status, e_at_S0):
 
     # a-posteriori checks
     notes = []
@@ -225,7 +252,7 @@ def solve(St: float, eps: float, **settings) -> Collision:
     if np.max(r_min) > sys.grid.rho_f:
         notes.append(f"film minimum at rho={np.max(r_min):.3g} outside the uniform grid "
                      f"(rho_f={sys.grid.rho_f:.3g})")
-    jump = rec.max_pressure_jump
+    jump = out["jump"]
     if jump > 0.25:
         notes.append(f"pressure changes by {100 * jump:.0f}% of its peak between grid "
                      "nodes (under-resolved)")

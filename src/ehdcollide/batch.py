@@ -78,8 +78,9 @@ def jacobian(A, V, y, k, ck, St):
     """
     h = math.exp(y)
     Ap = max(A, 0.0)
-    F = k * Ap**1.5
-    FA = 1.5 * k * math.sqrt(Ap)
+    sA = math.sqrt(Ap)
+    F = k * Ap * sA
+    FA = 1.5 * k * sA
     c = 1.0 - ck
     g = h + c * A
     den = ck * h * g + c * c * A * A
@@ -93,6 +94,95 @@ def jacobian(A, V, y, k, ck, St):
     dy_V = num_V / den
     dy_y = (num_y - dy * den_y) / den
     return h * dy_A, 1.0 + h * dy_V, h * (dy + dy_y), -FA / St, dy_A, dy_V, dy_y
+
+
+@njit(cache=True)
+def rodas_step(A, V, y, fA, fV, fy, dt, k, ck, St):
+    """One RODAS step of length ``dt`` from ``(A, V, y)`` with rates ``(fA, fV, fy)``.
+
+    Returns the new state and the error estimate ``k6`` (embedded order 3).
+    """
+    JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(A, V, y, k, ck, St)
+    fac = 1.0 / (dt * _GAMMA)
+    # M = fac I - J with J[V, V] = J[V, y] = 0: eliminate k_V, solve the
+    # remaining 2x2 system for (k_A, k_y) by Cramer's rule.
+    ifac = 1.0 / fac
+    p = fac - JAA - JAV * JVA * ifac
+    q = -JAy
+    s = -JyA - JyV * JVA * ifac
+    u = fac - Jyy
+    idet = 1.0 / (p * u - q * s)
+    hi = 1.0 / dt
+
+    # stage 1
+    rA, rV, ry = fA, fV, fy
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k1A = (bA * u - q * by) * idet
+    k1y = (p * by - s * bA) * idet
+    k1V = (rV + JVA * k1A) * ifac
+    # stage 2
+    gA, gV, gy, _ = rates(A + _A21 * k1A, V + _A21 * k1V, y + _A21 * k1y, k, ck, St)
+    rA = gA + hi * (_C21 * k1A)
+    rV = gV + hi * (_C21 * k1V)
+    ry = gy + hi * (_C21 * k1y)
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k2A = (bA * u - q * by) * idet
+    k2y = (p * by - s * bA) * idet
+    k2V = (rV + JVA * k2A) * ifac
+    # stage 3
+    gA, gV, gy, _ = rates(
+        A + _A31 * k1A + _A32 * k2A,
+        V + _A31 * k1V + _A32 * k2V,
+        y + _A31 * k1y + _A32 * k2y, k, ck, St)
+    rA = gA + hi * (_C31 * k1A + _C32 * k2A)
+    rV = gV + hi * (_C31 * k1V + _C32 * k2V)
+    ry = gy + hi * (_C31 * k1y + _C32 * k2y)
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k3A = (bA * u - q * by) * idet
+    k3y = (p * by - s * bA) * idet
+    k3V = (rV + JVA * k3A) * ifac
+    # stage 4
+    gA, gV, gy, _ = rates(
+        A + _A41 * k1A + _A42 * k2A + _A43 * k3A,
+        V + _A41 * k1V + _A42 * k2V + _A43 * k3V,
+        y + _A41 * k1y + _A42 * k2y + _A43 * k3y, k, ck, St)
+    rA = gA + hi * (_C41 * k1A + _C42 * k2A + _C43 * k3A)
+    rV = gV + hi * (_C41 * k1V + _C42 * k2V + _C43 * k3V)
+    ry = gy + hi * (_C41 * k1y + _C42 * k2y + _C43 * k3y)
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k4A = (bA * u - q * by) * idet
+    k4y = (p * by - s * bA) * idet
+    k4V = (rV + JVA * k4A) * ifac
+    # stage 5
+    y5A = A + _A51 * k1A + _A52 * k2A + _A53 * k3A + _A54 * k4A
+    y5V = V + _A51 * k1V + _A52 * k2V + _A53 * k3V + _A54 * k4V
+    y5y = y + _A51 * k1y + _A52 * k2y + _A53 * k3y + _A54 * k4y
+    gA, gV, gy, _ = rates(y5A, y5V, y5y, k, ck, St)
+    rA = gA + hi * (_C51 * k1A + _C52 * k2A + _C53 * k3A + _C54 * k4A)
+    rV = gV + hi * (_C51 * k1V + _C52 * k2V + _C53 * k3V + _C54 * k4V)
+    ry = gy + hi * (_C51 * k1y + _C52 * k2y + _C53 * k3y + _C54 * k4y)
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k5A = (bA * u - q * by) * idet
+    k5y = (p * by - s * bA) * idet
+    k5V = (rV + JVA * k5A) * ifac
+    # stage 6
+    y6A, y6V, y6y = y5A + k5A, y5V + k5V, y5y + k5y
+    gA, gV, gy, _ = rates(y6A, y6V, y6y, k, ck, St)
+    rA = gA + hi * (_C61 * k1A + _C62 * k2A + _C63 * k3A + _C64 * k4A + _C65 * k5A)
+    rV = gV + hi * (_C61 * k1V + _C62 * k2V + _C63 * k3V + _C64 * k4V + _C65 * k5V)
+    ry = gy + hi * (_C61 * k1y + _C62 * k2y + _C63 * k3y + _C64 * k4y + _C65 * k5y)
+    bA = rA + JAV * rV * ifac
+    by = ry + JyV * rV * ifac
+    k6A = (bA * u - q * by) * idet
+    k6y = (p * by - s * bA) * idet
+    k6V = (rV + JVA * k6A) * ifac
+    An, Vn, yn = y6A + k6A, y6V + k6V, y6y + k6y
+    return An, Vn, yn, k6A, k6V, k6y
 
 
 @njit(cache=True)
@@ -126,7 +216,7 @@ def _hermite_max(a0, a1, m0, m1, amax):
 
 
 @njit(cache=True)
-def collide_one(St, eps, ck, rtol):
+def collide_one(St, eps, ck, rtol, cfg):
     """One LAT collision; returns ``(restitution, max alpha, steps, status)``.
 
     ``status`` 0: the deformation relaxed; 1: not relaxed by
@@ -135,112 +225,41 @@ def collide_one(St, eps, ck, rtol):
     k = 8.0 / (9.0 * math.pi**2 * eps)  # lat.stiffness
     A0 = k ** (-2.0 / 3.0)  # lat.initial_deformation
     t_max = 1e3 * (1.0 + 1.0 / St)
-    atol_A = 1e-3 * rtol * A0
-    atol_V = 1e-3 * rtol
-    atol_y = rtol
+    rtol = rtol * min(1.0, (St / cfg[8]) ** cfg[9])
+    atol_A = cfg[0] * rtol * A0
+    atol_V = cfg[1] * rtol
+    atol_y = cfg[2] * rtol
+    end_tol = cfg[3]
+    pred = cfg[4] > 0
+    correct = cfg[5] > 0
+    ry = cfg[6]
     A, V, y = A0, 1.0, math.log1p(A0)
     fA, fV, fy, F = rates(A, V, y, k, ck, St)
     amax = A
     t = 0.0
-    dt = 1e-3 * min(1.0, St)
+    dt = cfg[7] * min(1.0, St)
     last_rejected = False
     status = 2
     steps = 0
+    nacc = 0
+    dt_acc = dt
+    err_acc = 1.0
     while steps < MAX_STEPS:
         steps += 1
-        JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(A, V, y, k, ck, St)
-        fac = 1.0 / (dt * _GAMMA)
-        # M = fac I - J with J[V, V] = J[V, y] = 0: eliminate k_V, solve the
-        # remaining 2x2 system for (k_A, k_y) by Cramer's rule.
-        ifac = 1.0 / fac
-        p = fac - JAA - JAV * JVA * ifac
-        q = -JAy
-        s = -JyA - JyV * JVA * ifac
-        u = fac - Jyy
-        idet = 1.0 / (p * u - q * s)
-        hi = 1.0 / dt
-
-        # stage 1
-        rA, rV, ry = fA, fV, fy
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k1A = (bA * u - q * by) * idet
-        k1y = (p * by - s * bA) * idet
-        k1V = (rV + JVA * k1A) * ifac
-        # stage 2
-        gA, gV, gy, _ = rates(A + _A21 * k1A, V + _A21 * k1V, y + _A21 * k1y, k, ck, St)
-        rA = gA + hi * (_C21 * k1A)
-        rV = gV + hi * (_C21 * k1V)
-        ry = gy + hi * (_C21 * k1y)
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k2A = (bA * u - q * by) * idet
-        k2y = (p * by - s * bA) * idet
-        k2V = (rV + JVA * k2A) * ifac
-        # stage 3
-        gA, gV, gy, _ = rates(
-            A + _A31 * k1A + _A32 * k2A,
-            V + _A31 * k1V + _A32 * k2V,
-            y + _A31 * k1y + _A32 * k2y, k, ck, St)
-        rA = gA + hi * (_C31 * k1A + _C32 * k2A)
-        rV = gV + hi * (_C31 * k1V + _C32 * k2V)
-        ry = gy + hi * (_C31 * k1y + _C32 * k2y)
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k3A = (bA * u - q * by) * idet
-        k3y = (p * by - s * bA) * idet
-        k3V = (rV + JVA * k3A) * ifac
-        # stage 4
-        gA, gV, gy, _ = rates(
-            A + _A41 * k1A + _A42 * k2A + _A43 * k3A,
-            V + _A41 * k1V + _A42 * k2V + _A43 * k3V,
-            y + _A41 * k1y + _A42 * k2y + _A43 * k3y, k, ck, St)
-        rA = gA + hi * (_C41 * k1A + _C42 * k2A + _C43 * k3A)
-        rV = gV + hi * (_C41 * k1V + _C42 * k2V + _C43 * k3V)
-        ry = gy + hi * (_C41 * k1y + _C42 * k2y + _C43 * k3y)
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k4A = (bA * u - q * by) * idet
-        k4y = (p * by - s * bA) * idet
-        k4V = (rV + JVA * k4A) * ifac
-        # stage 5
-        y5A = A + _A51 * k1A + _A52 * k2A + _A53 * k3A + _A54 * k4A
-        y5V = V + _A51 * k1V + _A52 * k2V + _A53 * k3V + _A54 * k4V
-        y5y = y + _A51 * k1y + _A52 * k2y + _A53 * k3y + _A54 * k4y
-        gA, gV, gy, _ = rates(y5A, y5V, y5y, k, ck, St)
-        rA = gA + hi * (_C51 * k1A + _C52 * k2A + _C53 * k3A + _C54 * k4A)
-        rV = gV + hi * (_C51 * k1V + _C52 * k2V + _C53 * k3V + _C54 * k4V)
-        ry = gy + hi * (_C51 * k1y + _C52 * k2y + _C53 * k3y + _C54 * k4y)
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k5A = (bA * u - q * by) * idet
-        k5y = (p * by - s * bA) * idet
-        k5V = (rV + JVA * k5A) * ifac
-        # stage 6
-        y6A, y6V, y6y = y5A + k5A, y5V + k5V, y5y + k5y
-        gA, gV, gy, _ = rates(y6A, y6V, y6y, k, ck, St)
-        rA = gA + hi * (_C61 * k1A + _C62 * k2A + _C63 * k3A + _C64 * k4A + _C65 * k5A)
-        rV = gV + hi * (_C61 * k1V + _C62 * k2V + _C63 * k3V + _C64 * k4V + _C65 * k5V)
-        ry = gy + hi * (_C61 * k1y + _C62 * k2y + _C63 * k3y + _C64 * k4y + _C65 * k5y)
-        bA = rA + JAV * rV * ifac
-        by = ry + JyV * rV * ifac
-        k6A = (bA * u - q * by) * idet
-        k6y = (p * by - s * bA) * idet
-        k6V = (rV + JVA * k6A) * ifac
-        An, Vn, yn = y6A + k6A, y6V + k6V, y6y + k6y
-
+        An, Vn, yn, k6A, k6V, k6y = rodas_step(A, V, y, fA, fV, fy, dt, k, ck, St)
         eA = k6A / (atol_A + rtol * max(abs(A), abs(An)))
         eV = k6V / (atol_V + rtol * max(abs(V), abs(Vn)))
-        ey = k6y / (atol_y + rtol * max(abs(y), abs(yn)))
+        ey = k6y / (atol_y + ry * rtol * max(abs(y), abs(yn)))
         err = math.sqrt((eA * eA + eV * eV + ey * ey) / 3.0)
         if not err <= 1.0:  # rejected (or NaN)
             if err != err:
                 dt *= 0.25
             else:
-                dt *= max(0.2, 0.9 * err**-0.25)
+                dt *= max(0.2, 0.9 / math.sqrt(math.sqrt(err)))
             last_rejected = True
             continue
         # accepted
+        nacc += 1
         fAn, fVn, fyn, F = rates(An, Vn, yn, k, ck, St)
         if fA > 0.0 and fAn <= 0.0:  # the maximum deformation is in this step
             amax = _hermite_max(A, An, dt * fA, dt * fAn, amax)
@@ -250,13 +269,23 @@ def collide_one(St, eps, ck, rtol):
         if A <= RELAXED * A0:
             status = 0
             break
-        if V < 0.0 and fA < 0.0 and k * max(A, 0.0) ** 2.5 < END_TOL * 2.5 * St * -fA:
-            status = 0
-            break
+        if V < 0.0 and fA < 0.0:
+            rest = k * max(A, 0.0) ** 2.5 / (2.5 * St * -fA)
+            if rest < end_tol:
+                if correct:
+                    V -= rest
+                status = 0
+                break
         if t >= t_max:
             status = 1
             break
-        grow = 6.0 if err == 0.0 else min(6.0, 0.9 * err**-0.25)
+        e = max(err, 1e-10)
+        grow = min(6.0, 0.9 / math.sqrt(math.sqrt(e)))
+        if pred and nacc > 1:
+            g2 = (dt / dt_acc) * 0.9 * math.sqrt(math.sqrt(err_acc / (e * e)))
+            grow = min(grow, max(0.2, min(6.0, g2)))
+        dt_acc = dt
+        err_acc = max(1e-2, err)
         if last_rejected:
             grow = min(grow, 1.0)
         dt *= max(0.2, grow)
@@ -265,9 +294,9 @@ def collide_one(St, eps, ck, rtol):
 
 
 @njit(parallel=True, cache=True)
-def _kernel(St, eps, ck, rtol, e, amax, steps, status):
+def _kernel(St, eps, ck, rtol, cfg, e, amax, steps, status):
     for i in prange(St.shape[0]):
-        e[i], amax[i], steps[i], status[i] = collide_one(St[i], eps[i], ck[i], rtol)
+        e[i], amax[i], steps[i], status[i] = collide_one(St[i], eps[i], ck[i], rtol, cfg)
 
 
 class Collisions(NamedTuple):
@@ -289,7 +318,7 @@ def _check(name, x):
     return x
 
 
-def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) -> Collisions:
+def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL, cfg=(1,1,1,1e-7,1,1,1,1e-3,1,0)) -> Collisions:
     """Restitution of many LAT collisions (the model of ``lat.solve``).
 
     Parameters
@@ -325,7 +354,7 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
     amax = np.empty(n)
     steps = np.empty(n, dtype=np.int64)
     status = np.empty(n, dtype=np.int64)
-    _kernel(St, eps, ck, float(rtol), e, amax, steps, status)
+    _kernel(St, eps, ck, float(rtol), np.asarray(cfg, dtype=np.float64), e, amax, steps, status)
     e = e.reshape(shape)
     return Collisions(
         restitution=e,

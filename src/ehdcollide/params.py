@@ -128,15 +128,19 @@ def positive(value: float, name: str) -> float:
     return float(value)
 
 
+def _lookup(table: dict, name, what: str):
+    found = {k.lower(): v for k, v in table.items()}.get(str(name).strip().lower())
+    if found is None:
+        raise InputError(f"{what}: unknown '{name}' (known: {', '.join(table)})")
+    return found
+
+
 def material(name_or_material) -> Material:
     """Look up a material by name (case-insensitive) or pass a :class:`Material` through."""
     if isinstance(name_or_material, Material):
         m = name_or_material
     else:
-        key = str(name_or_material).strip().lower()
-        if key not in MATERIALS:
-            raise InputError(f"material: unknown '{name_or_material}' (known: {', '.join(MATERIALS)})")
-        m = MATERIALS[key]
+        m = _lookup(MATERIALS, name_or_material, "material")
     positive(m.E, "E")
     positive(m.density, "density")
     if not (math.isfinite(m.nu) and -1.0 < m.nu < 0.5):
@@ -149,10 +153,7 @@ def fluid(name_or_fluid) -> Fluid:
     if isinstance(name_or_fluid, Fluid):
         f = name_or_fluid
     else:
-        key = str(name_or_fluid).strip().lower()
-        if key not in FLUIDS:
-            raise InputError(f"fluid: unknown '{name_or_fluid}' (known: {', '.join(FLUIDS)})")
-        f = FLUIDS[key]
+        f = _lookup(FLUIDS, name_or_fluid, "fluid")
     positive(f.viscosity, "viscosity")
     return f
 

@@ -10,7 +10,8 @@ and the equations, written as ``d q(y)/dT = g(y)`` with ``q`` linear, are
 * Reynolds (eq. 4) on the control volume of node ``i < N``
   ``dH_i/dT = (Q_{i+1/2} - Q_{i-1/2}) / (12 A_i)``,
   ``Q_{i+1/2} = rho_{i+1/2} H_{i+1/2}^3 (Pi_{i+1} - Pi_i)/(rho_{i+1} - rho_i)``,
-  ``H_{i+1/2} = (H_i + H_{i+1})/2``, ``Q_{-1/2} = 0`` (symmetry, dPi/drho = 0 at 0);
+  ``H_{i+1/2} = (H_i + H_{i+1})/2 - (rho_{i+1}-rho_i)^2/8`` (the parabola exact at the
+  face, the deformation averaged), ``Q_{-1/2} = 0`` (symmetry, dPi/drho = 0 at 0);
 * far-field condition at the truncation radius: ``Pi_N = 3 V / H_N^2``
   (the outer, rigid-like solution ``Pi ~ 3V/H^2``; algebraic row);
 * motion (eq. 3): ``dX/dT = -V``, ``dV/dT = -F/St`` with (eq. 5)
@@ -42,7 +43,11 @@ class System:
         self.r2h = 0.5 * grid.rho**2
         self.epsE = self.eps * E
         self.area = grid.area
-        self.cface = grid.face / np.diff(grid.rho)  # rho_f / drho
+        dr = np.diff(grid.rho)
+        self.cface = grid.face / dr  # rho_f / drho
+        # face film: mean of the nodes minus the parabola's excess, so that the
+        # rigid part X + rho^2/2 is exact at the face: (rho_i^2+rho_{i+1}^2)/4 - dr^2/8
+        self.dface = dr**2 / 8.0
         self.wF = grid.wforce / 3.0
         self.size = self.n + 2
         # d q / d y: constant (q linear)
@@ -79,7 +84,7 @@ class System:
         """Right-hand sides (rows < N: Reynolds; N: far field; then X, V)."""
         n = self.n
         Pi, X, V = y[:n], y[n], y[n + 1]
-        Hf = 0.5 * (H[:-1] + H[1:])
+        Hf = 0.5 * (H[:-1] + H[1:]) - self.dface
         Q = self.cface * Hf**3 * np.diff(Pi)
         out = np.empty(self.size)
         div = Q.copy()
@@ -103,7 +108,7 @@ class System:
         minus its derivative)."""
         n, N1 = self.n, self.n - 1
         Pi, V = y[:n], y[n + 1]
-        Hf = 0.5 * (H[:-1] + H[1:])
+        Hf = 0.5 * (H[:-1] + H[1:]) - self.dface
         cf = self.cface * Hf**3  # dQ/dPi
         qh = self.cface * 1.5 * Hf**2 * np.diff(Pi)  # dQ/dH_k = dQ/dH_{k+1}
         inv = 1.0 / (12.0 * self.area[:-1])
@@ -146,7 +151,7 @@ class System:
         """
         n = self.n
         Pi = y[:n]
-        Hf = 0.5 * (H[:-1] + H[1:])
+        Hf = 0.5 * (H[:-1] + H[1:]) - self.dface
         core = np.sum(self.cface * Hf**3 * np.diff(Pi) ** 2) / 36.0
         HN = H[-1]
         Ve = Pi[-1] * HN**2 / 3.0

@@ -51,11 +51,11 @@ __all__ = ["solve", "DEFAULTS", "build_system"]
 
 #: Default settings (converged: see docs/ehd.md).
 DEFAULTS = dict(
-    n_grid=200,  # cells of the radial grid
+    n_grid=320,  # cells of the radial grid
     rtol=1e-5,  # local error tolerance (relative on H, absolute on X, V)
-    rho_max=30.0,  # truncation radius (units sqrt(R* S0))
-    fine_factor=1.6,  # uniform region [0, fine_factor * A_H]
-    fine_fraction=0.6,  # share of the cells in the uniform region
+    rho_max=20.0,  # truncation radius (units sqrt(R* S0))
+    fine_factor=1.3,  # uniform region [0, fine_factor * A_H]
+    fine_fraction=0.7,  # share of the cells in the uniform region
     rho_f_min=0.6,  # smallest uniform region
     v_rest=1e-4,  # |V| below which the spheres count as at rest (after the peak)
     T_max=None,  # time limit; None: 60 + 2 St

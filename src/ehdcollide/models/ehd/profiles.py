@@ -33,7 +33,8 @@ class Profiles:
         return self.H[k], self.Pi[k]
 
     def save(self, path) -> Path:
-        """Write ``.nc`` (xarray, engine h5netcdf) or ``.npz``, chosen by extension."""
+        """Write ``.nc`` (xarray, engine h5netcdf; netCDF3 via scipy when h5py is
+        missing) or ``.npz``, chosen by extension. Units are attributes."""
         path = Path(path)
         ext = path.suffix.lower()
         if ext == ".npz":
@@ -51,7 +52,14 @@ class Profiles:
             )
             for k, (name, unit) in _UNITS.items():
                 ds[k].attrs.update(long_name=name, units=unit)
-            ds.to_netcdf(path, engine="h5netcdf")
+            try:  # h5netcdf needs h5py; without it write netCDF3 with scipy
+                import h5py  # noqa: F401
+
+                engine = "h5netcdf"
+            except ImportError:
+                engine = "scipy"
+            ds.attrs["engine"] = engine
+            ds.to_netcdf(path, engine=engine)
         else:
             raise ValueError(f"path: unknown extension {ext!r} (use .nc or .npz)")
         return path

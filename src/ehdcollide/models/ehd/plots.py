@@ -1,0 +1,106 @@
+"""Film and pressure figures of an EHD collision (matplotlib, Agg backend)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["plot_profiles", "animate"]
+
+
+def _mpl():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _profiles(collision):
+    p = collision.profiles
+    if p is None:
+        raise ValueError("collision has no profiles (solve with save_profiles=True)")
+    return p
+
+
+def _key_times(collision):
+    """Times of maximum flattening (largest alpha) and near rebound (largest -V)."""
+    t_flat = float(collision.t[int(np.argmax(collision.alpha))])
+    t_reb = float(collision.t[int(np.argmin(collision.v))])
+    return [("max flattening", t_flat), ("near rebound", t_reb)]
+
+
+def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
+    """Film ``H(rho)`` and pressure ``Pi(rho)`` at maximum flattening and near
+    rebound (cf. the paper's figure 3), with the undeformed gap ``X + rho^2/2``
+    dashed. ``path_or_fig``: a file path (saved), a ``Figure`` (drawn into) or
+    ``None``. Returns the figure."""
+    plt = _mpl()
+    p = _profiles(collision)
+    if path_or_fig is None or isinstance(path_or_fig, (str, bytes)) or hasattr(path_or_fig, "__fspath__"):
+        fig = plt.figure(figsize=(7, 6))
+    else:
+        fig = path_or_fig
+    fig.clear()
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    if rho_max is None:
+        rho_max = min(p.rho[-1], 2.5 * max(1.0, float(np.sqrt(max(collision.max_deformation, 0)))))
+    m = p.rho <= rho_max
+    for (label, t), col in zip(_key_times(collision), ("C0", "C3")):
+        k = int(np.argmin(np.abs(p.t - t)))
+        X = float(np.interp(p.t[k], collision.t, collision.S))
+        ax1.plot(p.rho[m], p.H[k, m], color=col, label=f"{label}, T={p.t[k]:.3g}")
+        ax1.plot(p.rho[m], X + 0.5 * p.rho[m] ** 2, color=col, ls="--", lw=0.8)
+        ax2.plot(p.rho[m], p.Pi[k, m], color=col)
+    ax1.set_ylabel("film H = h/S0")
+    ax1.set_ylim(bottom=0)
+    ax1.legend(fontsize=8, title="dashed: undeformed gap", title_fontsize=8)
+    ax2.axhline(0, color="k", lw=0.5)
+    ax2.set_ylabel("pressure Pi = p S0^2/(eta v0 R*)")
+    ax2.set_xlabel("rho = r/sqrt(R* S0)")
+    fig.suptitle(f"EHD collision, St={collision.St:g}, eps={collision.eps:g}, "
+                 f"e={collision.restitution:.3g}")
+    fig.tight_layout()
+    if path_or_fig is not None and fig is not path_or_fig:
+        fig.savefig(path_or_fig, dpi=120)
+    return fig
+
+
+def animate(collision, path_gif, fps: int = 15, max_frames: int = 80,
+            rho_max: float | None = None):
+    """GIF of film and pressure through the collision (FuncAnimation + PillowWriter)."""
+    plt = _mpl()
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    p = _profiles(collision)
+    if rho_max is None:
+        rho_max = min(p.rho[-1], 2.5 * max(1.0, float(np.sqrt(max(collision.max_deformation, 0)))))
+    m = p.rho <= rho_max
+    # frames evenly spaced in time
+    ks = np.unique(np.searchsorted(p.t, np.linspace(p.t[0], p.t[-1], max_frames)).clip(0, p.t.size - 1))
+    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(6, 5))
+    (lh,) = ax1.plot([], [], "C0")
+    (lu,) = ax1.plot([], [], "C0--", lw=0.8)
+    (lp,) = ax2.plot([], [], "C3")
+    ax1.set_xlim(0, rho_max)
+    ax1.set_ylim(0, 1.05 * float(np.max(p.H[:, m])))
+    lo, hi = float(np.min(p.Pi[:, m])), float(np.max(p.Pi[:, m]))
+    ax2.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
+    ax1.set_ylabel("H")
+    ax2.set_ylabel("Pi")
+    ax2.set_xlabel("rho")
+    title = ax1.set_title("")
+
+    def draw(k):
+        X = float(np.interp(p.t[k], collision.t, collision.S))
+        V = float(np.interp(p.t[k], collision.t, collision.v))
+        lh.set_data(p.rho[m], p.H[k, m])
+        lu.set_data(p.rho[m], X + 0.5 * p.rho[m] ** 2)
+        lp.set_data(p.rho[m], p.Pi[k, m])
+        title.set_text(f"St={collision.St:g} eps={collision.eps:g}  T={p.t[k]:.3f}  V={V:+.3f}")
+        return lh, lu, lp, title
+
+    anim = FuncAnimation(fig, draw, frames=list(ks), blit=False)
+    anim.save(path_gif, writer=PillowWriter(fps=fps))
+    plt.close(fig)
+    return path_gif

@@ -35,24 +35,12 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
-from scipy.integrate import solve_ivp
-
 from ..trajectory import Collision
-from . import rigid
+from . import closure
+from .closure import initial_deformation, stiffness  # noqa: F401  (part of the model's API)
 
 DEFAULT_CK = 0.25
-
-
-def stiffness(eps: float) -> float:
-    """``k`` in the dimensionless Hertz force ``F_e = k alpha^(3/2)`` (eq. 10)."""
-    return 8.0 / (9.0 * math.pi**2 * eps)
-
-
-def initial_deformation(eps: float) -> float:
-    """``alpha0`` with ``F_e(alpha0) = 1``, the rigid force at ``S0`` (eq. 7)."""
-    return stiffness(eps) ** (-2.0 / 3.0)
 
 
 @njit(cache=True)
@@ -66,13 +54,13 @@ def rates(A, V, y, k, ck, St):
     return V + h * dy, -F / St, dy, F
 
 
-def _rhs(t, u, k, ck, St, A_end=0.0):
+def _rhs(t, u, k, ck, St):
     A, V, y, _ = u
     dA, dV, dy, F = rates(A, V, y, k, ck, St)
     return [dA, dV, dy, F * (V - dA)]
 
 
-def _jac(t, u, k, ck, St, A_end=0.0):
+def _jac(t, u, k, ck, St):
     """Analytic Jacobian of :func:`_rhs` in ``(A, V, y, D)``."""
     A, V, y, _ = u
     h = math.exp(y)
@@ -105,28 +93,6 @@ def _jac(t, u, k, ck, St, A_end=0.0):
     ]
 
 
-#: The integration ends when ``alpha`` has relaxed to this fraction of
-#: ``alpha0``. The velocity still to be gained is below
-#: ``k alpha^(5/2) / (St |v|)``, about 1e-20 alpha0/St; going
-#: on to ``alpha = 0`` exactly would run into a singular point when the
-#: undeformed surfaces still overlap (``S < 0``): there ``h``, ``alpha`` and
-#: ``S`` vanish together and ``d ln h/dt ~ v/alpha`` diverges.
-RELAXED = 1e-8
-
-
-def _velocity_left(A, V, k, St):
-    """Bound on the velocity still to be gained while ``alpha`` relaxes from ``A``."""
-    return k * max(A, 0.0) ** 2.5 / (St * abs(V))
-
-
-def _relaxed(t, u, k, ck, St, A_end):
-    return u[0] - A_end
-
-
-_relaxed.terminal = True
-_relaxed.direction = -1
-
-
 def solve(St: float, eps: float, ck: float = DEFAULT_CK, rtol: float = 1e-10) -> Collision:
     """Integrate the LAT model for one collision.
 
@@ -137,78 +103,15 @@ def solve(St: float, eps: float, ck: float = DEFAULT_CK, rtol: float = 1e-10) ->
     ck : float
         Outer-deformation coefficient of eq. (18), ``0 < ck <= 0.5``.
     rtol : float
-        Relative tolerance of the implicit (Radau IIA, order 5) integration;
-        the absolute tolerances scale with ``alpha0``.
+        Relative tolerance of the implicit (Radau IIA, order 5) integration.
 
     Returns
     -------
     Collision
-        The history until the deformation is back to zero, followed by the
-        closed-form rigid motion (with suction) until ``S = 1`` or until the
-        separating motion stops. ``extra["dissipated"]`` is the work done on
-        the film, ``extra["elastic_energy"]`` the stored elastic energy, both
-        in units of ``F0 S0`` (the kinetic energy is ``St v^2 / 2`` there).
+        See :func:`.closure.integrate`.
     """
     k = stiffness(eps)
-    A0 = initial_deformation(eps)
-    u0 = [A0, 1.0, math.log(1.0 + A0), 0.0]
-    # The collision lasts a few S0/v0 at large St and ~St ln(1/alpha) at small;
-    # the bound is generous and reaching it is reported.
-    t_max = 1e3 * (1.0 + 1.0 / St)
-    atol = [1e-12 * A0, 1e-12, 1e-12, 1e-12 * (1.0 + St)]
-    sol = solve_ivp(
-        _rhs, (0.0, t_max), u0, method="Radau", rtol=rtol, atol=atol,
-        jac=_jac, events=_relaxed, args=(k, ck, St, RELAXED * A0), dense_output=False,
-    )
-    t, (A, V, y, D) = sol.t, sol.y
-    status = "ok"
-    if sol.status == 1:  # deformation relaxed: end exactly on the event
-        t = np.append(t, sol.t_events[0][0])
-        A, V, y, D = (np.append(a, b) for a, b in zip((A, V, y, D), sol.y_events[0][0]))
-    elif sol.status < 0 and V[-1] < 0 and _velocity_left(A[-1], V[-1], k, St) < 1e-12:
-        # The step size collapsed on the singular approach to alpha = 0 (see
-        # RELAXED) after the rebound velocity had converged: accept the state.
-        pass
-    elif sol.status < 0:
-        raise RuntimeError(f"LAT integration failed for St={St}, eps={eps}: {sol.message}")
-    else:
-        status = f"the deformation had not relaxed by t = {t_max:g} S0/v0"
-    h = np.exp(y)
-    S = h - A
-    F = k * np.maximum(A, 0.0) ** 1.5
-    We = 0.4 * k * np.maximum(A, 0.0) ** 2.5
-    restitution_at_S0 = None
-    warnings = []
-    if status == "ok" and S[-1] <= 0.0:
-        # Singular end (see RELAXED): the film closes with the deformation.
-        warnings.append(
-            f"the film closes as the deformation relaxes (S + alpha = {h[-1]:.1e} S0 "
-            "while the undeformed surfaces still overlap): min_gap is an upper bound, "
-            "and the rigid suction from a closed film holds the spheres, so there is "
-            "no restitution_at_S0 (it would depend on a roughness cut-off)"
-        )
-    elif status == "ok" and V[-1] < 0.0:
-        # The rigid phase (eq. 7, with suction) starts from the film left.
-        S[-1] = h[-1]
-        v_at_1 = rigid.velocity(1.0, St, S[-1], V[-1])
-        escaped = v_at_1 < 0.0
-        restitution_at_S0 = float(-v_at_1) if escaped else None
-        V_end = float(v_at_1) if escaped else -rigid.REST_SPEED
-        if S[-1] < 1.0:
-            Tr, Sr, Vr, Fr = rigid.segment(St, S[-1], V[-1], t[-1], V_end)
-            # Dissipation in the rigid phase, D' = F V = -(V/S) dS/dT, in closed
-            # form along V = V1 + L/St with L = ln(S/S1).
-            L = np.log(Sr / S[-1])
-            Dr = D[-1] - V[-1] * L - L**2 / (2.0 * St)
-            t, S, V, F = (np.concatenate([a, b[1:]]) for a, b in ((t, Tr), (S, Sr), (V, Vr), (F, Fr)))
-            n = len(Sr) - 1
-            A = np.concatenate([A, np.zeros(n)])
-            h = np.concatenate([h, Sr[1:]])
-            We = np.concatenate([We, np.zeros(n)])
-            D = np.concatenate([D, Dr[1:]])
-    return Collision(
-        model="lat", St=St, eps=eps, options={"ck": ck},
-        t=t, S=S, v=V, force=F, alpha=A, film=h,
-        restitution_at_S0=restitution_at_S0, status=status, warnings=warnings,
-        extra={"dissipated": D, "elastic_energy": We},
+    return closure.integrate(
+        "lat", St, eps, {"ck": ck},
+        rhs=lambda t, u: _rhs(t, u, k, ck, St), jac=lambda t, u: _jac(t, u, k, ck, St), rtol=rtol,
     )

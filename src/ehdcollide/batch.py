@@ -66,9 +66,12 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .models.lat import DEFAULT_CK, RELAXED, rates
+from .models.lat import DEFAULT_CK, rates
 from .trajectory import REBOUND_THRESHOLD
 
+#: A collision also ends when ``alpha`` has relaxed to this fraction of
+#: ``alpha0`` (the end of ``lat.solve``).
+RELAXED = 1e-8
 #: Default relative tolerance of the step-size control.
 RTOL = 5e-6
 #: A collision ends once the velocity still to be gained is below this.

@@ -90,8 +90,8 @@ def test_plots(rebound, tmp_path):
     fig = plot_profiles(rebound, tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 1000
     assert len(fig.axes) == 2
-    small = solve(5.0, 0.01, n_grid=60, rtol=1e-3)
     with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
+        warnings.simplefilter("ignore")  # a coarse run, flagged under-resolved
+        small = solve(5.0, 0.01, n_grid=60, rtol=1e-3)
         animate(small, tmp_path / "a.gif", max_frames=8)
     assert (tmp_path / "a.gif").stat().st_size > 1000

@@ -14,6 +14,10 @@ def _solver(model: str):
         from .models.rigid import solve
     elif model == "lat":
         from .models.lat import solve
+    elif model == "wells":
+        from .models.profile import solve_wells as solve
+    elif model == "profile":
+        from .models.profile import solve
     elif model == "ehd":
         from .models.ehd import solve
     else:
@@ -22,7 +26,7 @@ def _solver(model: str):
 
 
 #: Model names accepted by :func:`collide`.
-MODELS = ("rigid", "lat", "ehd")
+MODELS = ("rigid", "lat", "wells", "profile", "ehd")
 
 _PHYSICAL = ("radius", "velocity", "gap", "material", "fluid", "viscosity", "E", "nu",
              "density", "radius2", "material2", "wall")
@@ -37,7 +41,7 @@ def _check_options(model: str, solve, options: dict) -> None:
             raise InputError(f"{key}: not an option of model '{model}'{hint}")
         if isinstance(value, float) and not math.isfinite(value):
             raise InputError(f"{key} must be finite, got {value!r}")
-    if model == "lat" and "ck" in options:
+    if model in ("lat", "profile") and "ck" in options:
         ck = options["ck"]
         if not (isinstance(ck, (int, float)) and math.isfinite(ck) and 0.0 < ck <= 0.5):
             raise InputError(f"ck must lie in (0, 0.5], got {ck!r}")
@@ -53,9 +57,12 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     St, eps : float
         Stokes number (eq. 28) and elasticity parameter (eq. 29). Leave them
         out when the collision is given by physical inputs.
-    model : {"rigid", "lat", "ehd"}
+    model : {"rigid", "lat", "wells", "profile", "ehd"}
         ``rigid``: eq. (7); ``lat``: the closed form, eqs. (10) and (27);
-        ``ehd``: the full elastohydrodynamic solution (Davis et al. 1986).
+        ``wells``: eq. (8) with the Reynolds equation solved for it;
+        ``profile``: another prescribed profile (``shape="hertz"``, ``"taylor"``,
+        ``"lat-exact"``, ``"lat-paper"``); ``ehd``: the full
+        elastohydrodynamic solution (Davis et al. 1986).
     case : PhysicalCase, optional
         Physical inputs (see :func:`ehdcollide.params.physical_case`).
     **options

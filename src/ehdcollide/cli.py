@@ -55,6 +55,7 @@ def _add_collide(sub):
     p.add_argument("--St", type=_number, help="Stokes number, eq. (28)")
     p.add_argument("--eps", type=_number, help="elasticity parameter, eq. (29)")
     p.add_argument("--ck", type=_number, help="LAT outer-deformation coefficient, 0 < ck <= 0.5 (default 0.25)")
+    p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper (default hertz)")
     p.add_argument("--set", dest="settings", type=_setting, action="append", default=[],
                    metavar="KEY=VALUE", help="a solver setting of the model (repeatable)")
     g = p.add_argument_group("physical inputs (bare numbers are SI; units such as 1mm, 0.05m/s, 10um)")
@@ -89,9 +90,13 @@ def _run_collide(args) -> int:
         raise InputError(f"--model: unknown '{args.model}' (known: {', '.join(MODELS)})")
     options = dict(args.settings)
     if args.ck is not None:
-        if args.model != "lat":
-            raise InputError(f"--ck: only the lat model takes ck, not '{args.model}'")
+        if args.model not in ("lat", "profile"):
+            raise InputError(f"--ck: only the lat and profile models take ck, not '{args.model}'")
         options["ck"] = args.ck
+    if args.shape is not None:
+        if args.model != "profile":
+            raise InputError(f"--shape: only the profile model takes a shape, not '{args.model}'")
+        options["shape"] = args.shape
     for flag in ("profiles", "animate"):
         if getattr(args, flag) and args.model != "ehd":
             raise InputError(f"--{flag}: only the ehd model has film profiles")

@@ -76,15 +76,24 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
     # the bound is generous and reaching it is reported.
     t_max = 1e3 * (1.0 + 1.0 / St)
     atol = [1e-12 * A0, 1e-12, 1e-12, 1e-12 * (1.0 + St)]
+    # Extremes are located as events so that the history holds them exactly:
+    # closest approach (V = 0), largest deformation (A' = 0), thinnest film (h' = 0).
+    extremes = [lambda t, u: u[1], lambda t, u: rhs(t, u)[0], lambda t, u: rhs(t, u)[2]]
     sol = solve_ivp(
         rhs, (0.0, t_max), u0, method="Radau", rtol=rtol, atol=atol,
-        jac=jac, events=_relaxed_event(RELAXED * A0),
+        jac=jac, events=[_relaxed_event(RELAXED * A0), *extremes],
     )
-    t, (A, V, y, D) = sol.t, sol.y
+    t, u = sol.t, sol.y
+    found = [(te, ye) for ts, ys in zip(sol.t_events, sol.y_events) for te, ye in zip(ts, ys)]
+    if found:
+        t = np.concatenate([t, [te for te, _ in found]])
+        u = np.concatenate([u, np.array([ye for _, ye in found]).T], axis=1)
+        order = np.argsort(t, kind="stable")
+        t, u = t[order], u[:, order]
+    A, V, y, D = u
     status = "ok"
-    if sol.status == 1:  # deformation relaxed: end exactly on the event
-        t = np.append(t, sol.t_events[0][0])
-        A, V, y, D = (np.append(a, b) for a, b in zip((A, V, y, D), sol.y_events[0][0]))
+    if sol.status == 1:  # deformation relaxed: the history ends on the event
+        pass
     elif sol.status < 0 and V[-1] < 0 and _velocity_left(A[-1], V[-1], k, St) < 1e-12:
         # The step size collapsed on the singular approach to alpha = 0 (see
         # RELAXED) after the rebound velocity had converged: accept the state.

@@ -47,7 +47,7 @@ class Profiles:
             ds = xr.Dataset(
                 {"H": (("t", "rho"), self.H), "Pi": (("t", "rho"), self.Pi)},
                 coords={"t": self.t, "rho": self.rho},
-                attrs={k: (v if isinstance(v, (int, float, str)) else str(v))
+                attrs={k: (int(v) if isinstance(v, bool) else v if isinstance(v, (int, float, str)) else str(v))
                        for k, v in self.attrs.items()},
             )
             for k, (name, unit) in _UNITS.items():

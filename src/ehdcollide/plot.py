@@ -19,8 +19,21 @@ def _label(c: Collision) -> str:
 
 
 def history_figure(c: Collision):
-    """Velocity against time, force against ``S/S0``, deformation against time."""
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.8), constrained_layout=True)
+    """Velocity against time, force against ``S/S0``, deformation against time.
+
+    For the ``ehd`` model the film and pressure profiles at maximum flattening
+    and near rebound are drawn below (cf. the paper's figure 3).
+    """
+    if c.profiles is None:
+        fig = plt.figure(figsize=(13, 3.8), layout="constrained")
+        top = fig
+    else:
+        from .models.ehd.plots import plot_profiles
+
+        fig = plt.figure(figsize=(13, 9.5), layout="constrained")
+        top, bottom = fig.subfigures(2, 1, height_ratios=[1, 1.6])
+        plot_profiles(c, bottom)
+    axes = top.subplots(1, 3)
     colour = MODEL_COLOURS.get(c.model, "k")
     ax = axes[0]
     ax.plot(c.t, c.v, color=colour, label=_label(c))

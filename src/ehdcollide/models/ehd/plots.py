@@ -34,7 +34,7 @@ def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
     """Film ``H(rho)`` and pressure ``Pi(rho)`` at maximum flattening and near
     rebound (cf. the paper's figure 3), with the undeformed gap ``X + rho^2/2``
     dashed. ``path_or_fig``: a file path (saved), a ``Figure`` (drawn into) or
-    ``None``. Returns the figure."""
+    ``None``; a ``SubFigure`` works too. Returns the figure."""
     plt = _mpl()
     p = _profiles(collision)
     if path_or_fig is None or isinstance(path_or_fig, (str, bytes)) or hasattr(path_or_fig, "__fspath__"):
@@ -60,7 +60,8 @@ def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
     ax2.set_xlabel("rho = r/sqrt(R* S0)")
     fig.suptitle(f"EHD collision, St={collision.St:g}, eps={collision.eps:g}, "
                  f"e={collision.restitution:.3g}")
-    fig.tight_layout()
+    if hasattr(fig, "tight_layout") and not fig.get_constrained_layout():  # not a SubFigure
+        fig.tight_layout()
     if path_or_fig is not None and fig is not path_or_fig:
         fig.savefig(path_or_fig, dpi=120)
     return fig

@@ -33,10 +33,11 @@ _PHYSICAL = ("radius", "velocity", "gap", "material", "fluid", "viscosity", "E",
 
 
 def _check_options(model: str, solve, options: dict) -> None:
-    sig = inspect.signature(solve)
-    known = [p for p in sig.parameters if p not in ("St", "eps")]
+    params = inspect.signature(solve).parameters
+    open_ended = any(p.kind is p.VAR_KEYWORD for p in params.values())  # the model checks them
+    known = [n for n, p in params.items() if n not in ("St", "eps") and p.kind is not p.VAR_KEYWORD]
     for key, value in options.items():
-        if key not in known:
+        if key not in known and not open_ended:
             hint = f" (options of '{model}': {', '.join(known)})" if known else f" ('{model}' takes none)"
             raise InputError(f"{key}: not an option of model '{model}'{hint}")
         if isinstance(value, float) and not math.isfinite(value):

@@ -8,6 +8,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import sys
 
 import numpy as np
@@ -219,6 +220,15 @@ def main(argv=None) -> int:
     except OSError as exc:
         print(f"ehd: error: {exc.filename}: {exc.strerror}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("ehd: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug: one line, the traceback with EHD_DEBUG=1
+        if os.environ.get("EHD_DEBUG"):
+            raise
+        print(f"ehd: internal error: {type(exc).__name__}: {exc} (rerun with EHD_DEBUG=1 for the "
+              "traceback, and please report it)", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -198,12 +198,46 @@ def _readable(s: dict) -> str:
     return "\n".join(lines)
 
 
+def _add_figures(sub):
+    p = sub.add_parser("figures", help="recompute the paper's figures 2-8 and check its claims",
+                       description="Recompute figures 2-8 of Lian, Adams & Thornton (1996) from the "
+                                   "models (PNG and SVG) and check the claims of its section 4.")
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder")
+    level = p.add_mutually_exclusive_group()
+    level.add_argument("--fine", action="store_true", help="finer sweeps and ehd grid (slow)")
+    level.add_argument("--smoke", action="store_true", help="coarsest settings, for a quick look or CI")
+    p.add_argument("--json", action="store_true", help="print the claims and files as JSON")
+    p.set_defaults(run=_run_figures)
+
+
+def _run_figures(args) -> int:
+    from .figures import make_all
+
+    resolution = "fine" if args.fine else "smoke" if args.smoke else "default"
+    count = [0]
+
+    def progress(what):
+        count[0] += 1
+        print(f"\r[{count[0]:3d}] {what:<70.70}", end="", file=sys.stderr, flush=True)
+
+    result = make_all(args.out, resolution, progress=progress)
+    print(file=sys.stderr)
+    if args.json:
+        print(json.dumps({k: result[k] for k in ("resolution", "files", "claims", "seconds")}, allow_nan=False))
+    else:
+        print(f"{len(result['files'])} files in {args.out} ({result['seconds']:.0f} s); claims:")
+        for c in result["claims"]:
+            print(f"  [{'holds' if c['holds'] else 'does not hold'}] {c['claim']}\n      {c['detail']}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="ehd", description="Elastohydrodynamic collisions of elastic spheres in a viscous fluid.")
     parser.add_argument("--version", action="version", version=f"ehdcollide {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     _add_collide(sub)
+    _add_figures(sub)
     return parser
 
 

@@ -231,11 +231,17 @@ def solve(St: float, eps: float, shape: str = "hertz", ck: float = 0.25,
     options = {"shape": shape}
     if shape.startswith("lat"):
         options["ck"] = ck
-    k = closure.stiffness(eps)
-    return closure.integrate("profile", St, eps, options, _make_rhs(prof, k, St), rtol=rtol)
+    return _integrate("profile", St, eps, options, prof, rtol)
 
 
 def solve_wells(St: float, eps: float, rtol: float = 1e-9) -> Collision:
     """Wells (1993): eq. (8) with the Reynolds equation (4) (model ``wells``)."""
+    return _integrate("wells", St, eps, {}, PROFILES["wells"], rtol)
+
+
+def _integrate(model, St, eps, options, prof, rtol):
     k = closure.stiffness(eps)
-    return closure.integrate("wells", St, eps, {}, _make_rhs(PROFILES["wells"], k, St), rtol=rtol)
+    # scipy's finite-difference Jacobian overflows harmlessly while it grows its
+    # step factors near the end of the rebound; keep that out of the user's view.
+    with np.errstate(over="ignore"):
+        return closure.integrate(model, St, eps, options, _make_rhs(prof, k, St), rtol=rtol)

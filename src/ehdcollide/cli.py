@@ -231,6 +231,28 @@ def _run_figures(args) -> int:
     return 0
 
 
+def _add_materials(sub):
+    p = sub.add_parser("materials", help="list the materials and fluids with their sources")
+    p.add_argument("--json", action="store_true", help="print them as JSON")
+    p.set_defaults(run=_run_materials)
+
+
+def _run_materials(args) -> int:
+    from dataclasses import asdict
+
+    if args.json:
+        print(json.dumps({"materials": [asdict(m) for m in MATERIALS.values()],
+                          "fluids": [asdict(f) for f in FLUIDS.values()]}))
+        return 0
+    print("materials (E [GPa], nu, density [kg/m^3]):")
+    for m in MATERIALS.values():
+        print(f"  {m.name:<18} {m.E / 1e9:8.4g} {m.nu:6.3g} {m.density:8.0f}   {m.source}")
+    print("fluids (viscosity [Pa s], 20 C):")
+    for f in FLUIDS.values():
+        print(f"  {f.name:<22} {f.viscosity:10.4g}   {f.source}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="ehd", description="Elastohydrodynamic collisions of elastic spheres in a viscous fluid.")
     parser.add_argument("--version", action="version", version=f"ehdcollide {__version__}")
@@ -238,6 +260,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub.required = True
     _add_collide(sub)
     _add_figures(sub)
+    _add_materials(sub)
     return parser
 
 

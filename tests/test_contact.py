@@ -1,0 +1,146 @@
+"""The DEM contact law: restitution, stability at large dt, continuity; the table."""
+
+import math
+
+import numpy as np
+import pytest
+
+from ehdcollide.batch import collide_many
+from ehdcollide.contact import LAT, OUT, RIGID, ContactLaw
+from ehdcollide.restitution_table import EPS_RANGE, ST_RANGE, STATED_ERROR, restitution
+
+
+def glass_in_oil(**kw):
+    # two 2 mm glass beads in a 50 mPa s oil, cut-off 20 um
+    args = dict(eta=0.05, cutoff=20e-6, rho1=2500.0, rho2=2500.0, min_film=2e-7)
+    args.update(kw)
+    return ContactLaw(2e-3, 2e-3, 63e9, 0.2, 63e9, 0.2, **args)
+
+
+def hertz_time(law, v):
+    return 2.87 * (law.m**2 / (law.R * law.E**2 * v)) ** 0.2
+
+
+def drive(law, v_imp, dt, n_max=20_000):
+    """One pair in a DEM loop: v += -F dt/m*, gap += -v dt. Returns v and F histories."""
+    st = law.new_state(1)
+    gap, v = 1.001 * law.cutoff, v_imp
+    vs, Fs, ph = [], [], []
+    for _ in range(n_max):
+        F = law.step(st, gap, v, dt)[0]
+        v -= F * dt / law.m
+        gap -= v * dt
+        vs.append(v)
+        Fs.append(F)
+        ph.append(st.phase[0])
+        if st.phase[0] == OUT and v < 0.0:
+            break
+        if st.phase[0] == RIGID and -1e-6 * v_imp < v <= 0.0:
+            break  # held by the suction
+    return np.array(vs), np.array(Fs), np.array(ph)
+
+
+def test_reduced_quantities():
+    law = ContactLaw(1e-3, math.inf, 1e9, 0.3, math.inf, 0.25, eta=0.1, cutoff=1e-5, m1=2e-6, m2=math.inf)
+    assert law.R == 1e-3 and law.m == 2e-6
+    assert law.E == pytest.approx(1e9 / (1 - 0.09))
+    law2 = ContactLaw(1e-3, 3e-3, 1e9, 0.3, 2e9, 0.4, eta=0.1, cutoff=1e-5, rho1=1000.0, rho2=2000.0)
+    m1, m2 = 1000 * 4 / 3 * math.pi * 1e-9, 2000 * 4 / 3 * math.pi * 27e-9
+    assert law2.R == pytest.approx(0.75e-3)
+    assert law2.m == pytest.approx(m1 * m2 / (m1 + m2))
+    assert law2.E == pytest.approx(1 / (0.91 / 1e9 + 0.84 / 2e9))
+    with pytest.raises(ValueError, match="eta"):
+        ContactLaw(1e-3, 1e-3, 1e9, 0.3, 1e9, 0.3, eta=-1.0, cutoff=1e-5, m1=1.0, m2=1.0)
+    with pytest.raises(ValueError, match="m2"):
+        ContactLaw(1e-3, 1e-3, 1e9, 0.3, 1e9, 0.3, eta=1.0, cutoff=1e-5, m1=1.0)
+
+
+@pytest.mark.parametrize("v_imp", [0.5, 1.0])
+def test_dem_restitution_matches_single_collision(v_imp):
+    law = glass_in_oil()
+    e_ref = float(collide_many(law.stokes(v_imp), law.elasticity(v_imp)).restitution)
+    dt = hertz_time(law, v_imp) / 20  # a typical DEM step
+    vs, _, _ = drive(law, v_imp, dt)
+    e_dem = -vs.min() / v_imp
+    assert e_ref > 0.3
+    assert abs(e_dem / e_ref - 1) < 0.01
+
+
+def test_sphere_wall_restitution():
+    law = ContactLaw(2e-3, math.inf, 63e9, 0.2, 200e9, 0.3, eta=0.05, cutoff=20e-6,
+                     rho1=2500.0, m2=math.inf, min_film=2e-7)
+    v_imp = 0.3
+    e_ref = float(collide_many(law.stokes(v_imp), law.elasticity(v_imp)).restitution)
+    vs, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 20)
+    assert abs(-vs.min() / v_imp / e_ref - 1) < 0.01
+
+
+@pytest.mark.parametrize("factor", [1.0, 10.0, 1e4])
+def test_stable_at_large_dt(factor):
+    # dt from one Hertz time to far beyond the whole collision; the film's own
+    # time scales (h/v with h down to nm, m* h/(6 pi eta R*^2)) are far shorter.
+    law = glass_in_oil()
+    v_imp = 0.5
+    vs, Fs, _ = drive(law, v_imp, factor * hertz_time(law, v_imp))
+    assert np.all(np.isfinite(Fs))
+    assert np.all(np.abs(vs) <= v_imp)  # no energy gained, no blow-up
+    _, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 200)
+    assert vs[-1] < 0.0  # it rebounds and leaves the range
+
+
+def test_large_step_gives_the_integrated_exit_speed():
+    law = glass_in_oil()
+    v_imp = 0.5
+    fine, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 50)
+    coarse, _, _ = drive(law, v_imp, 100 * hertz_time(law, v_imp))
+    assert len(coarse) <= 2
+    assert coarse[-1] == pytest.approx(fine[-1], rel=0.01)
+
+
+def test_force_is_continuous():
+    # With the step refined, the largest change of force between steps falls
+    # in proportion (a jump would stay); it includes the LAT -> RIGID switch.
+    law = glass_in_oil()
+    v_imp = 0.5
+    tH = hertz_time(law, v_imp)
+    jumps = []
+    for dt in (tH / 200, tH / 800):
+        _, Fs, ph = drive(law, v_imp, dt, n_max=50_000)
+        assert LAT in ph and RIGID in ph
+        jumps.append(np.abs(np.diff(Fs)).max() / Fs.max())
+        sw = np.argmax(ph == RIGID)
+        assert abs(Fs[sw]) < 0.05 * Fs.max()  # the switch step: the force passes near 0
+    assert jumps[1] < 0.5 * jumps[0]
+    assert jumps[1] < 0.02
+
+
+def test_out_of_range_no_force_and_entry_consistent():
+    law = glass_in_oil()
+    st = law.new_state(3, gap=[1e-3, 5e-5, 1e-3])
+    F = law.step(st, [1e-3, 5e-5, 1e-3], [0.1, -0.1, 0.0], 1e-7)
+    np.testing.assert_array_equal(F, 0.0)
+    np.testing.assert_array_equal(st.phase, OUT)
+    # a pair just inside the cut-off, approaching: the force is eq. (7) there
+    st = law.new_state(1)
+    v, S = 0.2, 0.999 * law.cutoff
+    dt = 1e-3 * law.cutoff / v
+    F = law.step(st, S, v, dt)[0]
+    assert st.phase[0] == LAT
+    assert F == pytest.approx(6 * math.pi * law.eta * law.R**2 * v / S, rel=0.02)
+
+
+def test_table_error_on_random_off_grid_points():
+    rng = np.random.default_rng(11)
+    St = np.exp(rng.uniform(math.log(ST_RANGE[0]), math.log(ST_RANGE[1]), 300))
+    eps = np.exp(rng.uniform(math.log(EPS_RANGE[0]), math.log(EPS_RANGE[1]), 300))
+    exact = collide_many(St, eps, rtol=1e-6).restitution
+    assert np.abs(restitution(St, eps) - exact).max() < STATED_ERROR
+    with pytest.raises(ValueError, match="St"):
+        restitution(1e4, 1e-3)
+
+
+def test_law_restitution_uses_the_table():
+    law = glass_in_oil()
+    v = 0.5
+    assert law.restitution(v) == pytest.approx(
+        float(collide_many(law.stokes(v), law.elasticity(v)).restitution), abs=STATED_ERROR)

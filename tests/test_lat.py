@@ -85,3 +85,15 @@ def test_escape_to_S0_uses_rigid_suction():
     assert (c.restitution_at_S0 is None) == (v_at_1 >= 0)
     if c.restitution_at_S0 is not None:
         assert c.restitution_at_S0 == pytest.approx(-v_at_1)
+
+
+def test_creeping_separation_is_not_inflated():
+    c = collide(St=0.5, eps=1e-5)
+    assert 0 < c.restitution < 1e-7 and not c.rebound
+    assert np.all(np.diff(c.v[c.alpha == 0]) >= 0)  # suction only slows the separation
+
+
+def test_start_energy_warning():
+    assert not collide(St=5, eps=0.01).warnings
+    c = collide(St=0.1, eps=1.0)
+    assert c.restitution > 1 and any("start" in w for w in c.warnings)

@@ -38,6 +38,10 @@ def initial_deformation(eps: float) -> float:
 RELAXED = 1e-8
 
 
+#: Warn when the elastic energy of the start exceeds this fraction of St/2.
+START_ENERGY_WARNING = 0.1
+
+
 def _velocity_left(A, V, k, St):
     """Bound on the velocity still to be gained while ``alpha`` relaxes from ``A``."""
     return k * max(A, 0.0) ** 2.5 / (St * abs(V))
@@ -108,6 +112,12 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
     We = 0.4 * k * np.maximum(A, 0.0) ** 2.5
     restitution_at_S0 = None
     warnings = []
+    if We[0] > START_ENERGY_WARNING * St / 2:
+        warnings.append(
+            f"the paper's start (F_e(alpha0) = the rigid force at S0) stores {We[0] / (St / 2):.0%} "
+            "of the impact kinetic energy as elastic energy; with eps this large against St "
+            "the outcome reflects that start (the restitution can even exceed 1)"
+        )
     if status == "ok" and S[-1] <= 0.0:
         # Singular end (see RELAXED): the film closes with the deformation.
         warnings.append(
@@ -122,7 +132,9 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
         v_at_1 = rigid.velocity(1.0, St, S[-1], V[-1])
         escaped = v_at_1 < 0.0
         restitution_at_S0 = float(-v_at_1) if escaped else None
-        V_end = float(v_at_1) if escaped else -rigid.REST_SPEED
+        # Held by suction: follow the slowing separation down to REST_SPEED
+        # (or to 1e-3 of its speed, when it is slower than that to begin with).
+        V_end = float(v_at_1) if escaped else -min(rigid.REST_SPEED, 1e-3 * abs(V[-1]))
         if S[-1] < 1.0:
             Tr, Sr, Vr, Fr = rigid.segment(St, S[-1], V[-1], t[-1], V_end)
             # Dissipation in the rigid phase, D' = F V = -(V/S) dS/dT, in closed

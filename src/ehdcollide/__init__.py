@@ -3,6 +3,7 @@
 from importlib.metadata import PackageNotFoundError, version
 
 from .api import collide
+from .batch import collide_many
 from .trajectory import REBOUND_THRESHOLD, Collision, Scales
 
 try:
@@ -10,4 +11,4 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
-__all__ = ["collide", "Collision", "Scales", "REBOUND_THRESHOLD", "__version__"]
+__all__ = ["collide", "collide_many", "Collision", "Scales", "REBOUND_THRESHOLD", "__version__"]

@@ -1,0 +1,376 @@
+"""The ``ehd map``, ``ehd critical`` and ``ehd calibrate`` commands.
+
+``register(sub)`` adds all three to the subparsers object of ``ehd``'s parser
+(``register_map``, ``register_critical``, ``register_calibrate`` one by one);
+each sets ``run=<function(args) -> int>``. Exit codes as the rest of ``ehd``:
+0 done, 1 a solver failed, 2 bad input (an :class:`InputError`, one line),
+130 a map interrupted by Ctrl-C (finished points are kept: ``--resume``).
+
+``python -m ehdcollide.commands_sweep map ...`` runs them without the ``ehd``
+entry point.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import shlex
+import sys
+
+from .params import InputError
+
+#: Default calibration grid (ehd at ~0.2-2 s per point: about a minute on 2 cores).
+CALIBRATION_ST = "1,2,5,10,20,50,100"
+CALIBRATION_EPS = "1e-5:1e-1:5:log"
+
+
+def _number(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: '{text}'") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be finite, got '{text}'")
+    return value
+
+
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: '{text}'") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got '{text}'")
+    return value
+
+
+def _setting(text: str):
+    key, sep, value = text.partition("=")
+    if not sep or not key:
+        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got '{text}'")
+    try:
+        return key, int(value)
+    except ValueError:
+        pass
+    try:
+        return key, _number(value)
+    except argparse.ArgumentTypeError:
+        return key, value
+
+
+def _ck(text: str):
+    from .calibration import ck_argument
+
+    return ck_argument(text)
+
+
+def _model_args(p, default="lat", what="model"):
+    from .api import MODELS
+
+    p.add_argument("--model", default=default, help=f"{what}: one of {', '.join(MODELS)} (default {default})")
+    p.add_argument("--ck", type=_ck, help="LAT outer-deformation coefficient, 0 < ck <= 0.5, or 'auto' "
+                                          "(the calibration against ehd; default 0.25)")
+    p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper")
+    p.add_argument("--set", dest="settings", type=_setting, action="append", default=[], metavar="KEY=VALUE",
+                   help="a solver setting of the model (repeatable), e.g. --set n_grid=480")
+
+
+def _options(args, model=None) -> dict:
+    from .api import MODELS
+
+    model = model or args.model
+    if model not in MODELS:
+        raise InputError(f"--model: unknown '{model}' (known: {', '.join(MODELS)})")
+    options = dict(args.settings)
+    if getattr(args, "ck", None) is not None:
+        if model not in ("lat", "profile"):
+            raise InputError(f"--ck: only the lat and profile models take ck, not '{model}'")
+        options["ck"] = args.ck
+    if getattr(args, "shape", None) is not None:
+        if model != "profile":
+            raise InputError(f"--shape: only the profile model takes a shape, not '{model}'")
+        options["shape"] = args.shape
+    return options
+
+
+def _command() -> str:
+    argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith("ehd") else sys.argv[1:]
+    return shlex.join(["ehd"] + argv)
+
+
+# --------------------------------------------------------------------------
+# map
+# --------------------------------------------------------------------------
+def register_map(sub):
+    p = sub.add_parser(
+        "map", help="a grid of collisions over the (St, eps) plane",
+        description="Compute collisions on a grid of St x eps and write a labelled dataset (NetCDF; .zarr "
+                    "needs zarr). Every finished point goes to a journal OUT.journal.jsonl first; an "
+                    "interrupted sweep continues with --resume. Grid specs: a:b:n:log, a:b:n:lin or a list 1,2,5.",
+    )
+    _model_args(p)
+    p.add_argument("--St", required=True, metavar="SPEC", help="Stokes numbers, e.g. 0.5:100:40:log")
+    p.add_argument("--eps", required=True, metavar="SPEC", help="elasticity parameters, e.g. 1e-5:1e-1:40:log")
+    p.add_argument("--out", required=True, metavar="FILE", help="output dataset (.nc, or .zarr)")
+    p.add_argument("--exact", action="store_true",
+                   help="lat: one lat.solve per point instead of the batch kernel (gives min film and escape)")
+    p.add_argument("--workers", type=_positive_int, help="local worker processes (default: all cores); 1 runs here")
+    p.add_argument("--scheduler", metavar="ADDRESS",
+                   help="run on a dask.distributed scheduler (tcp://host:8786), or 'local' for a LocalCluster")
+    p.add_argument("--resume", action="store_true", help="continue the sweep of OUT's journal; recompute nothing done")
+    p.add_argument("--retry-failed", action="store_true", help="with --resume: compute failed points again")
+    p.add_argument("--overwrite", action="store_true", help="discard an existing OUT and its journal")
+    p.add_argument("--plot", metavar="FILE", help="draw the restitution over the plane (PNG, SVG, PDF)")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(run=run_map_command)
+    return p
+
+
+def run_map_command(args) -> int:
+    from . import sweep
+
+    options = _options(args)
+    if args.exact and args.model != "lat":
+        raise InputError("--exact: only for the lat model (other models are always solved per point)")
+    if args.retry_failed and not args.resume:
+        raise InputError("--retry-failed: only with --resume")
+    if args.resume and args.overwrite:
+        raise InputError("--resume/--overwrite: give one of them")
+    St = sweep.parse_grid(args.St, "--St")
+    eps = sweep.parse_grid(args.eps, "--eps")
+    spec = sweep.SweepSpec(args.model, St, eps, options, exact=args.exact, St_spec=args.St, eps_spec=args.eps)
+    progress = "none" if args.quiet else ("lines" if args.json else "auto")
+    res = sweep.run_map(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                        overwrite=args.overwrite, retry_failed=args.retry_failed, progress=progress,
+                        command=_command())
+    ds = res.dataset
+    if args.plot:
+        sweep.plot_map(ds, args.plot)
+    oc = ds["outcome"].values
+    counts = {name: int((oc == code).sum()) for code, name in sweep.OUTCOMES.items()}
+    summary = {
+        "out": res.out, "journal": res.journal, "plot": args.plot, "model": args.model, "options": spec.options,
+        "method": spec.method, "shape": list(spec.shape), "points": res.n_points, "computed": res.n_computed,
+        "from_journal": res.n_skipped, "failed": counts["failed"], "stick": counts["stick"],
+        "rebound": counts["rebound"], "escape": counts["escape"], "not_computed": counts["not_computed"],
+        "escape_determined": not spec.fast, "complete": bool(ds.attrs["complete"]),
+        "interrupted": res.interrupted, "wall_s": res.wall_s,
+    }
+    if args.json:
+        print(json.dumps(summary, allow_nan=False))
+    else:
+        opts = " ".join(f"{k}={v}" for k, v in spec.options.items())
+        print(f"map {args.model}{' (' + opts + ')' if opts else ''}: {spec.shape[0]} x {spec.shape[1]} = "
+              f"{res.n_points} points -> {res.out}")
+        print(f"  computed {res.n_computed}, from the journal {res.n_skipped}, failed {counts['failed']}, "
+              f"not computed {counts['not_computed']}")
+        esc = f", escape {counts['escape']}" if not spec.fast else " (escape not determined by the batch kernel)"
+        print(f"  stick {counts['stick']}, rebound {counts['rebound']}{esc}")
+        rate = res.n_computed / res.wall_s * 60 if res.wall_s > 0 else 0.0
+        print(f"  wall time {res.wall_s:.3g} s ({rate:.4g} points/min); journal {res.journal}")
+        if args.plot:
+            print(f"  plot {args.plot}")
+        if counts["failed"]:
+            bad = sorted(set(str(s) for s in ds["status"].values.ravel() if str(s).startswith("failed")))
+            print(f"  failures ({len(bad)} distinct): " + " | ".join(bad[:3]))
+    if res.interrupted:
+        print(f"ehd: interrupted with {res.n_points - counts['not_computed']} of {res.n_points} points done; "
+              f"continue with --resume", file=sys.stderr)
+        return 130
+    return 0
+
+
+# --------------------------------------------------------------------------
+# critical
+# --------------------------------------------------------------------------
+def register_critical(sub):
+    from .critical import ST_MAX, ST_MIN, TOL
+
+    p = sub.add_parser(
+        "critical", help="critical Stokes numbers of rebound and of escape",
+        description="For each eps, bracket and bisect (relative tolerance --tol in St) the Stokes number where "
+                    "the restitution first exceeds REBOUND_THRESHOLD = 1e-3 (St_c, the paper's) and where the "
+                    "spheres first get back to S0 (St_escape). With several eps, fit "
+                    "St_c = A ln(1/(B eps)) (paper eq. 30: A = 0.518, B = 25). --json prints a list with one "
+                    "object per eps; the fit (the same in each) is under \"fit\".",
+    )
+    _model_args(p)
+    p.add_argument("--eps", required=True, nargs="+", type=_number, help="elasticity parameters")
+    p.add_argument("--tol", type=_number, default=TOL, help=f"relative tolerance in St (default {TOL:g})")
+    p.add_argument("--St-min", dest="St_min", type=_number, default=ST_MIN, help=f"search from (default {ST_MIN:g})")
+    p.add_argument("--St-max", dest="St_max", type=_number, default=ST_MAX, help=f"search up to (default {ST_MAX:g})")
+    p.add_argument("--no-escape", action="store_true", help="skip the escape search")
+    p.add_argument("--workers", type=_positive_int, help="processes, one eps each (default: all cores)")
+    p.add_argument("--json", action="store_true", help="print a JSON list, one object per eps")
+    p.set_defaults(run=run_critical_command)
+    return p
+
+
+def run_critical_command(args) -> int:
+    from .critical import PAPER_A, PAPER_B, critical_many
+    from .sweep import default_workers
+
+    options = _options(args)
+    workers = args.workers or default_workers()
+    res = critical_many(args.eps, args.model, options, workers=workers, tol=args.tol, St_min=args.St_min,
+                        St_max=args.St_max, escape=not args.no_escape)
+    if args.json:
+        print(json.dumps(res, allow_nan=False))
+        return 0
+    opts = " ".join(f"{k}={v}" for k, v in options.items())
+    print(f"critical Stokes numbers, model {args.model}{' (' + opts + ')' if opts else ''}, "
+          f"relative tolerance {args.tol:g} in St")
+    print(f"  {'eps':>10}  {'St_c':>10}  {'eq. (30)':>10}  {'St_escape':>10}")
+    def f(v):
+        return "none" if v is None else f"{v:.5g}"
+    for r in res:
+        print(f"  {r['eps']:>10.4g}  {f(r['St_c']):>10}  {f(r['paper_St_c']):>10}  {f(r['St_escape']):>10}")
+    for r in res:
+        for key in ("St_c_note", "St_escape_note"):
+            if r[key] and r[key] != "not searched":
+                print(f"  eps={r['eps']:g}: {key[:-5]}: {r[key]}")
+        for n in r["notes"][:3]:
+            print(f"  eps={r['eps']:g}: note: {n}")
+    fit = res[0]["fit"]
+    if fit:
+        print(f"  fit St_c = A ln(1/(B eps)) over {fit['n']} eps: A = {fit['A']:.4g}, B = {fit['B']:.4g} "
+              f"(rms {fit['rms']:.2g}); paper eq. (30): A = {PAPER_A}, B = {PAPER_B:g}")
+    return 0
+
+
+# --------------------------------------------------------------------------
+# calibrate
+# --------------------------------------------------------------------------
+def register_calibrate(sub):
+    p = sub.add_parser(
+        "calibrate", help="the LAT ck that best matches a reference model",
+        description="Compute the reference model's restitution on a grid (a journaled map, resumable), then "
+                    "the ck matching it per point, the best constant ck, a fitted ck(St, eps), and the "
+                    "restitution error of ck = 0.25 (the paper's) across the plane.",
+    )
+    p.add_argument("--against", default="ehd", help="reference model (default ehd)")
+    p.add_argument("--St", default=CALIBRATION_ST, metavar="SPEC", help=f"default {CALIBRATION_ST}")
+    p.add_argument("--eps", default=CALIBRATION_EPS, metavar="SPEC", help=f"default {CALIBRATION_EPS}")
+    p.add_argument("--set", dest="settings", type=_setting, action="append", default=[], metavar="KEY=VALUE",
+                   help="a solver setting of the reference model (repeatable)")
+    p.add_argument("--reference", metavar="FILE.nc",
+                   help="keep the reference map here (resumed if it is the same sweep); default a temporary file")
+    p.add_argument("--write", metavar="FILE.json", help="write the calibration (e.g. src/ehdcollide/data/ck_calibration.json)")
+    p.add_argument("--no-loo", action="store_true", help="skip the leave-one-out errors (choose by the fit error)")
+    p.add_argument("--workers", type=_positive_int, help="local worker processes (default: all cores)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler for the reference map")
+    p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--quiet", action="store_true", help="no progress on stderr")
+    p.set_defaults(run=run_calibrate_command)
+    return p
+
+
+def run_calibrate_command(args) -> int:
+    import os
+    import tempfile
+    import time
+
+    from . import __version__, sweep
+    from .calibration import calibrate_dataset, write_calibration
+
+    if args.against == "lat":
+        raise InputError("--against: calibrating lat against itself means nothing; use ehd (or wells, profile)")
+    options = _options(args, model=args.against)
+    St = sweep.parse_grid(args.St, "--St")
+    eps = sweep.parse_grid(args.eps, "--eps")
+    spec = sweep.SweepSpec(args.against, St, eps, options, St_spec=args.St, eps_spec=args.eps)
+    progress = "none" if args.quiet else ("lines" if args.json else "auto")
+    t0 = time.monotonic()
+    with tempfile.TemporaryDirectory() as tmp:
+        ref = args.reference or os.path.join(tmp, "reference.nc")
+        res = sweep.run_map(spec, ref, workers=args.workers, scheduler=args.scheduler, resume=True,
+                            progress=progress, command=_command())
+        if res.interrupted:
+            print("ehd: interrupted" + (f"; continue with --reference {ref}" if args.reference else ""),
+                  file=sys.stderr)
+            return 130
+        ds = res.dataset
+    t_ref = time.monotonic() - t0
+    result = calibrate_dataset(ds, loo=not args.no_loo)
+    provenance = {
+        "command": _command(), "ehdcollide_version": __version__, "reference_model": args.against,
+        "reference_options": spec.options, "reference_wall_s": round(t_ref, 1),
+        "reference_points_computed": res.n_computed,
+        "grid": {"St_spec": args.St, "eps_spec": args.eps, "St": [float(x) for x in St],
+                 "eps": [float(x) for x in eps]},
+        "lat": "batch kernel ehdcollide.batch.collide_many (default rtol)",
+        "error_measure": "restitution e_lat - e_ref (absolute, units of v0) over the grid points used",
+    }
+    if args.write:
+        write_calibration(result, args.write, provenance=provenance)
+    if args.json:
+        print(json.dumps({"generated": provenance, **result, "written": args.write}, allow_nan=False))
+        return 0
+    _print_calibration(result, args)
+    return 0
+
+
+def _print_calibration(r: dict, args) -> None:
+    pts = r["points"]
+    print(f"ck calibration of lat against {args.against}: {len(pts)} points "
+          f"(St {args.St}, eps {args.eps}), {len(r['excluded'])} excluded")
+    print(f"  {'St':>7} {'eps':>8} {'e_ref':>8} {'e(0.25)':>8} {'diff':>8} {'ck_best':>8} {'ck_fit':>7}")
+    for p in pts:
+        ckb = "-" if p["ck_best"] is None else f"{p['ck_best']:.3f}"
+        print(f"  {p['St']:>7.3g} {p['eps']:>8.2g} {p['e_ref']:>8.4f} {p['e_lat_paper_ck']:>8.4f} "
+              f"{p['e_lat_paper_ck'] - p['e_ref']:>+8.4f} {ckb:>8} {p['ck_fitted']:>7.3f}")
+    rows = [("ck = 0.25 (paper)", r["paper_ck"]), ("best constant", r["constant"])]
+    rows += [(f"fitted: {name}", d) for name, d in r["candidates"].items()]
+    for name, d in rows:
+        head = f"ck = {d['ck']:.4f}" if "ck" in d else "c = [" + ", ".join(f"{c:.4g}" for c in d["c"]) + "]"
+        loo = f", leave-one-out rms {d['loo_rms']:.4f}" if "loo_rms" in d else ""
+        if "form" in d:
+            print(f"  {name:<20} {d['form']}")
+        print(f"  {name:<20} {head}: restitution rms {d['rms']:.4f}, max {d['max_abs']:.4f}{loo}, "
+              f"stick/rebound mismatches {d['stick_rebound_mismatch']}")
+    chosen = "constant" if r["choice"] == "constant" else f"fitted {r['fitted']['name']}"
+    print(f"  ck = 'auto' uses: {chosen} ({r['choice_rule']})")
+    for e in r["excluded"][:5]:
+        print(f"  excluded St={e['St']:g} eps={e['eps']:g}: {e['status']}")
+    if args.write:
+        print(f"  written to {args.write}")
+
+
+def register(sub):
+    """Add ``map``, ``critical`` and ``calibrate`` to ``ehd``'s subparsers."""
+    register_map(sub)
+    register_critical(sub)
+    register_calibrate(sub)
+
+
+def build_parser():
+    """``ehd``'s parser with these commands (until cli.py registers them itself)."""
+    from .cli import build_parser as base
+
+    parser = base()
+    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    if "map" not in sub.choices:
+        register(sub)
+    return parser
+
+
+def main(argv=None) -> int:
+    """As ``ehdcollide.cli.main``, with these commands."""
+    try:
+        args = build_parser().parse_args(argv)
+        return args.run(args)
+    except InputError as exc:
+        print(f"ehd: error: {exc}", file=sys.stderr)
+        return 2
+    except RuntimeError as exc:
+        print(f"ehd: solver failed: {str(exc).splitlines()[0]}", file=sys.stderr)
+        return 1
+    except OSError as exc:
+        print(f"ehd: error: {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

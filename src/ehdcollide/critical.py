@@ -1,0 +1,271 @@
+"""Critical Stokes numbers: where rebound starts, and where escape starts.
+
+For one ``eps`` and one model, two thresholds in ``St`` are found by
+bracketing (factors of 2 from a first guess, inside ``[St_min, St_max]``)
+and bisection in ``ln St`` until ``hi / lo - 1 <= tol``:
+
+* ``St_c``: the onset of any separating motion, ``restitution >
+  REBOUND_THRESHOLD`` (the paper's and Davis et al.'s critical Stokes number,
+  fitted by eq. (30) ``St_c = 0.518 ln(1/(25 eps))``);
+* ``St_escape``: the onset of escape, the spheres getting back to ``S0``
+  (``Collision.escaped``; what an experiment calls a rebound). It is searched
+  from ``St_c`` upwards and is ``None``, with the reason, when no escape is
+  found up to ``St_max`` (the ``lat`` model: suction from its nearly closed
+  film holds the spheres, see docs/models.md).
+
+Both searches assume one crossing: the outcome changes once between the
+bracket ends. The value reported is the geometric mean of the final bracket,
+which is returned too.
+
+:func:`fit_critical` fits ``St_c = A ln(1/(B eps))`` by least squares.
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+from .params import InputError
+from .trajectory import REBOUND_THRESHOLD
+
+#: The paper's eq. (30): ``St_c = PAPER_A ln(1 / (PAPER_B eps))`` (fit to DSH).
+PAPER_A = 0.518
+PAPER_B = 25.0
+#: Search range and default tolerance.
+ST_MIN = 1e-2
+ST_MAX = 200.0
+TOL = 1e-3
+
+
+def paper_St_c(eps: float) -> float | None:
+    """Eq. (30); ``None`` where it is not positive (``eps >= 1/25``)."""
+    v = PAPER_A * math.log(1.0 / (PAPER_B * eps))
+    return v if v > 0 else None
+
+
+class PointFailed(RuntimeError):
+    """A collision of the search failed; the message says why."""
+
+
+class Evaluator:
+    """Outcome of one collision of ``model`` with ``options`` (cached).
+
+    ``lat`` with at most ``ck`` uses the batch kernel for the restitution
+    (``escape=False``) and :func:`ehdcollide.collide` for the escape.
+    """
+
+    def __init__(self, model: str, options: dict | None = None):
+        from .sweep import SweepSpec
+
+        self.model = model
+        self.options = dict(options or {})
+        # the checks of a sweep (model name, option names, ck)
+        spec = SweepSpec(model, [1.0], [1.0], self.options)
+        self.options = spec.options
+        self.fast = spec.fast
+        self.cache: dict = {}
+        self.n_evaluations = 0
+        self.notes: list = []
+
+    def restitution(self, St: float, eps: float) -> float:
+        if self.fast:
+            key = ("batch", St, eps)
+            if key not in self.cache:
+                from .batch import collide_many
+
+                ck = self.options.get("ck", 0.25)
+                if ck == "auto":
+                    from .calibration import auto_ck
+
+                    ck = auto_ck(St, eps)
+                r = collide_many([St], [eps], [float(ck)])
+                self.n_evaluations += 1
+                if int(r.status[0]) != 0:
+                    self._note(St, f"batch kernel status {int(r.status[0])}")
+                self.cache[key] = float(r.restitution[0])
+            return self.cache[key]
+        return self.point(St, eps)["restitution"]
+
+    def point(self, St: float, eps: float) -> dict:
+        key = ("point", St, eps)
+        if key not in self.cache:
+            from .sweep import solve_point
+
+            rec = solve_point(self.model, self.options, St, eps)
+            self.n_evaluations += 1
+            if rec["failed"]:
+                raise PointFailed(f"St={St:.6g}: {rec['status']}")
+            if rec["status"] not in ("ok",) and not rec["status"].startswith("stick"):
+                self._note(St, rec["status"])
+            for w in rec["warnings"]:
+                self._note(St, w)
+            self.cache[key] = rec
+        return self.cache[key]
+
+    def escaped(self, St: float, eps: float) -> bool:
+        return bool(self.point(St, eps)["escaped"])
+
+    def _note(self, St, text):
+        self.notes.append(f"St={St:.6g}: {text}")
+
+
+def _crossing(pred, start, lo_lim, hi_lim, tol, known_false=None):
+    """Bracket and bisect the ``St`` where ``pred`` turns True.
+
+    Returns ``(lo, hi)`` with ``pred(lo)`` False and ``pred(hi)`` True and
+    ``hi/lo - 1 <= tol``, or ``(None, reason)``.
+    """
+    x = min(max(start, lo_lim), hi_lim)
+    if pred(x):
+        hi, lo = x, x / 2.0
+        if known_false is not None and known_false >= lo:
+            lo = known_false
+        while True:
+            lo = max(lo, lo_lim)
+            if known_false is not None and lo == known_false:
+                break
+            if not pred(lo):
+                break
+            if lo <= lo_lim:
+                return None, ("already", f"already at St = {lo_lim:g} (the lower end of the search)")
+            hi, lo = lo, lo / 2.0
+    else:
+        lo, hi = x, x * 2.0
+        while True:
+            hi = min(hi, hi_lim)
+            if pred(hi):
+                break
+            if hi >= hi_lim:
+                return None, ("none", f"up to St = {hi_lim:g} (the upper end of the search)")
+            lo, hi = hi, hi * 2.0
+    while hi / lo - 1.0 > tol:
+        mid = math.sqrt(lo * hi)
+        if pred(mid):
+            hi = mid
+        else:
+            lo = mid
+    return lo, hi
+
+
+def critical_stokes(eps: float, model: str = "lat", options: dict | None = None, *, tol: float = TOL,
+                    St_min: float = ST_MIN, St_max: float = ST_MAX, escape: bool = True) -> dict:
+    """The two critical Stokes numbers of ``model`` at ``eps``.
+
+    Returns a JSON-ready dict: ``eps``, ``model``, ``options``, ``tol``,
+    ``St_c`` and ``St_c_bracket`` (or ``None`` and ``St_c_note``),
+    ``St_escape``, ``St_escape_bracket`` and ``St_escape_note``,
+    ``paper_St_c`` (eq. 30), ``evaluations`` (collisions computed) and
+    ``notes`` (warnings of the collisions on the way).
+    """
+    _check_search(eps, tol, St_min, St_max)
+    ev = Evaluator(model, options)
+    out = {"eps": float(eps), "model": model, "options": dict(ev.options), "tol": tol,
+           "St_c": None, "St_c_bracket": None, "St_c_note": None,
+           "St_escape": None, "St_escape_bracket": None, "St_escape_note": None,
+           "paper_St_c": paper_St_c(eps)}
+    guess = out["paper_St_c"] or 1.0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        try:
+            lo, hi = _crossing(lambda s: ev.restitution(s, eps) > REBOUND_THRESHOLD,
+                               guess, St_min, St_max, tol)
+        except PointFailed as exc:
+            lo, hi = None, ("failed", f"a collision failed ({exc})")
+        if lo is None:
+            kind, text = hi
+            out["St_c_note"] = {"already": f"rebound (restitution > {REBOUND_THRESHOLD:g}) {text}",
+                                "none": f"no rebound (restitution > {REBOUND_THRESHOLD:g}) {text}"}.get(kind, text)
+        else:
+            out["St_c"] = math.sqrt(lo * hi)
+            out["St_c_bracket"] = [lo, hi]
+        if not escape:
+            out["St_escape_note"] = "not searched"
+        elif lo is None and hi[0] == "failed":
+            out["St_escape_note"] = "not searched: " + out["St_c_note"]
+        else:
+            start = hi if lo is not None else St_min
+            known = lo if lo is not None else None
+            try:
+                elo, ehi = _crossing(lambda s: ev.escaped(s, eps), start, St_min, St_max, tol,
+                                     known_false=known)
+            except PointFailed as exc:
+                elo, ehi = None, ("failed", f"a collision failed ({exc})")
+            if elo is None:
+                kind, text = ehi
+                why = {"already": f"escape back to S0 {text}",
+                       "none": f"no escape back to S0 {text}"}.get(kind, text)
+                if model == "lat" and kind == "none":
+                    why += ("; in the lat model the rigid suction (eq. 7) of the nearly closed film "
+                            "holds the spheres (docs/models.md)")
+                out["St_escape_note"] = why
+            else:
+                out["St_escape"] = math.sqrt(elo * ehi)
+                out["St_escape_bracket"] = [elo, ehi]
+    out["evaluations"] = ev.n_evaluations
+    out["notes"] = sorted(set(ev.notes))[:20]
+    return out
+
+
+def _check_search(eps, tol, St_min, St_max):
+    for name, v in (("eps", eps), ("tol", tol), ("St_min", St_min), ("St_max", St_max)):
+        if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+            raise InputError(f"{name} must be a finite positive number, got {v!r}")
+    if not tol < 0.5:
+        raise InputError(f"tol must be < 0.5 (relative, in St), got {tol!r}")
+    if not St_min < St_max:
+        raise InputError(f"St_min must be < St_max, got {St_min!r} >= {St_max!r}")
+
+
+def fit_critical(eps, St_c) -> dict | None:
+    """Least-squares fit ``St_c = A ln(1/(B eps))`` (linear in ``ln(1/eps)``).
+
+    Points with ``St_c`` None are left out. Returns ``A``, ``B``, ``n``,
+    ``rms`` (of ``St_c``), the paper's ``paper_A``, ``paper_B``; ``None`` with
+    fewer than two distinct ``eps``.
+    """
+    pts = [(float(e), float(s)) for e, s in zip(eps, St_c) if s is not None]
+    x = np.array([math.log(1.0 / e) for e, _ in pts])
+    y = np.array([s for _, s in pts])
+    if np.unique(x).size < 2:
+        return None
+    A, c = np.polyfit(x, y, 1)
+    res = y - (A * x + c)
+    B = math.exp(-c / A) if A != 0 else None
+    return {"A": float(A), "B": B, "n": len(pts), "rms": float(np.sqrt(np.mean(res**2))),
+            "paper_A": PAPER_A, "paper_B": PAPER_B,
+            "form": "St_c = A ln(1/(B eps)), least squares in ln(1/eps)"}
+
+
+def _one(args):
+    eps, model, options, kw = args
+    return critical_stokes(eps, model, options, **kw)
+
+
+def critical_many(eps_list, model: str = "lat", options: dict | None = None, *, workers: int = 1,
+                  **kw) -> list[dict]:
+    """:func:`critical_stokes` for every ``eps`` (in parallel processes when
+    ``workers > 1``), each object with the common ``fit`` (``None`` for one eps)."""
+    eps_list = [float(e) for e in eps_list]
+    if not eps_list:
+        raise InputError("eps: give at least one value")
+    for e in eps_list:
+        _check_search(e, kw.get("tol", TOL), kw.get("St_min", ST_MIN), kw.get("St_max", ST_MAX))
+    Evaluator(model, options)  # option errors before any work
+    jobs = [(e, model, options, kw) for e in eps_list]
+    if workers > 1 and len(jobs) > 1:
+        import concurrent.futures as cf
+        import multiprocessing as mp
+
+        from .sweep import _worker_init
+
+        with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
+                                    initializer=_worker_init) as pool:
+            results = list(pool.map(_one, jobs))
+    else:
+        results = [_one(j) for j in jobs]
+    fit = fit_critical([r["eps"] for r in results], [r["St_c"] for r in results])
+    for r in results:
+        r["fit"] = fit
+    return results

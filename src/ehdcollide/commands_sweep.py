@@ -94,9 +94,26 @@ def _options(args, model=None) -> dict:
     return options
 
 
-def _command() -> str:
-    argv = sys.argv[1:] if sys.argv and sys.argv[0].endswith("ehd") else sys.argv[1:]
-    return shlex.join(["ehd"] + argv)
+def _command(args) -> str:
+    """The command line of ``args``, rebuilt from the parsed options (any entry point)."""
+    words = ["ehd", args._name]
+    for action in args._parser._actions:
+        if not action.option_strings or action.dest in ("help",):
+            continue
+        value = getattr(args, action.dest, None)
+        if value is None or value is False or value == action.default or value == []:
+            continue
+        flag = action.option_strings[-1] if action.option_strings[-1].startswith("--") else action.option_strings[0]
+        if value is True:
+            words.append(flag)
+        elif action.dest == "settings":
+            for k, v in value:
+                words += [flag, f"{k}={v}"]
+        elif isinstance(value, list):
+            words += [flag] + [repr(v) if isinstance(v, float) else str(v) for v in value]
+        else:
+            words += [flag, repr(value) if isinstance(value, float) else str(value)]
+    return shlex.join(words)
 
 
 # --------------------------------------------------------------------------
@@ -124,7 +141,7 @@ def register_map(sub):
     p.add_argument("--plot", metavar="FILE", help="draw the restitution over the plane (PNG, SVG, PDF)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    p.set_defaults(run=run_map_command)
+    p.set_defaults(run=run_map_command, _name="map", _parser=p)
     return p
 
 
@@ -144,7 +161,7 @@ def run_map_command(args) -> int:
     progress = "none" if args.quiet else ("lines" if args.json else "auto")
     res = sweep.run_map(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
                         overwrite=args.overwrite, retry_failed=args.retry_failed, progress=progress,
-                        command=_command())
+                        command=_command(args))
     ds = res.dataset
     if args.plot:
         sweep.plot_map(ds, args.plot)
@@ -204,7 +221,7 @@ def register_critical(sub):
     p.add_argument("--no-escape", action="store_true", help="skip the escape search")
     p.add_argument("--workers", type=_positive_int, help="processes, one eps each (default: all cores)")
     p.add_argument("--json", action="store_true", help="print a JSON list, one object per eps")
-    p.set_defaults(run=run_critical_command)
+    p.set_defaults(run=run_critical_command, _name="critical", _parser=p)
     return p
 
 
@@ -263,7 +280,7 @@ def register_calibrate(sub):
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler for the reference map")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
-    p.set_defaults(run=run_calibrate_command)
+    p.set_defaults(run=run_calibrate_command, _name="calibrate", _parser=p)
     return p
 
 
@@ -286,7 +303,7 @@ def run_calibrate_command(args) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         ref = args.reference or os.path.join(tmp, "reference.nc")
         res = sweep.run_map(spec, ref, workers=args.workers, scheduler=args.scheduler, resume=True,
-                            progress=progress, command=_command())
+                            progress=progress, command=_command(args))
         if res.interrupted:
             print("ehd: interrupted" + (f"; continue with --reference {ref}" if args.reference else ""),
                   file=sys.stderr)
@@ -295,7 +312,7 @@ def run_calibrate_command(args) -> int:
     t_ref = time.monotonic() - t0
     result = calibrate_dataset(ds, loo=not args.no_loo)
     provenance = {
-        "command": _command(), "ehdcollide_version": __version__, "reference_model": args.against,
+        "command": _command(args), "ehdcollide_version": __version__, "reference_model": args.against,
         "reference_options": spec.options, "reference_wall_s": round(t_ref, 1),
         "reference_points_computed": res.n_computed,
         "grid": {"St_spec": args.St, "eps_spec": args.eps, "St": [float(x) for x in St],

@@ -1,0 +1,273 @@
+"""Maps: grid specs, dataset, journal and resume, failures, workers, the map command."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import ehdcollide
+from ehdcollide import sweep
+from ehdcollide.batch import collide_many
+from ehdcollide.params import InputError
+from ehdcollide.sweep import SweepSpec, journal_path, open_map, parse_grid, read_journal, run_map
+
+VARS = ("restitution", "restitution_at_S0", "outcome", "escaped", "max_deformation", "min_film", "status")
+
+
+def same(a, b):
+    for v in VARS:
+        x, y = a[v].values, b[v].values
+        if x.dtype.kind == "f":
+            np.testing.assert_array_equal(np.isnan(x), np.isnan(y))
+            np.testing.assert_array_equal(x[~np.isnan(x)], y[~np.isnan(y)])
+        else:
+            np.testing.assert_array_equal(x, y)
+
+
+# -- grid specs -------------------------------------------------------------
+def test_parse_grid():
+    g = parse_grid("0.5:100:40:log", "--St")
+    assert g.size == 40 and g[0] == 0.5 and g[-1] == 100.0
+    assert np.allclose(np.diff(np.log(g)), np.log(200) / 39)
+    assert np.allclose(parse_grid("1:3:3:lin"), [1, 2, 3])
+    assert np.allclose(parse_grid("1:100:3"), [1, 10, 100])  # log by default
+    assert list(parse_grid("5,1,2")) == [1, 2, 5]
+    assert list(parse_grid("0.01")) == [0.01]
+
+
+@pytest.mark.parametrize("spec, words", [
+    ("1:2:x:log", "integer"), ("1:2:3:cubic", "spacing"), ("2:1:3", "a < b"), ("-1:2:3", "> 0"),
+    ("1:2", "a:b:n"), ("1,nan", "> 0"), ("1,1", "repeated"), ("", "empty"), ("1:2:0", ">= 1"),
+])
+def test_parse_grid_errors(spec, words):
+    with pytest.raises(InputError, match="--eps") as exc:
+        parse_grid(spec, "--eps")
+    assert words in str(exc.value)
+
+
+# -- a small map ------------------------------------------------------------
+def test_lat_map_dataset(tmp_path):
+    out = tmp_path / "m.nc"
+    St, eps = parse_grid("0.5:100:7:log"), parse_grid("1e-5:1e-1:5:log")
+    res = run_map(SweepSpec("lat", St, eps, {"ck": 0.3}), out, progress="none", command="ehd map test")
+    assert res.n_computed == 35 and res.n_skipped == 0 and not res.interrupted
+    ds = open_map(out)
+    assert ds["restitution"].dims == ("St", "eps") and ds.sizes == {"St": 7, "eps": 5}
+    ref = collide_many(St[:, None], eps[None, :], 0.3, max_deformation=True)
+    np.testing.assert_array_equal(ds["restitution"].values, ref.restitution)
+    np.testing.assert_array_equal(ds["max_deformation"].values, ref.max_deformation)
+    np.testing.assert_array_equal(ds["outcome"].values, np.where(ref.rebound, 1, 0))
+    assert (ds["escaped"].values == -1).all() and np.isnan(ds["min_film"].values).all()
+    a = ds.attrs
+    assert a["model"] == "lat" and json.loads(a["options_json"]) == {"ck": 0.3} and a["option_ck"] == 0.3
+    assert a["ehdcollide_version"] == ehdcollide.__version__ and a["command"] == "ehd map test"
+    assert a["complete"] == 1 and a["n_done"] == 35 and a["n_failed"] == 0
+    assert (ds["status"].values == "ok").all()
+    # the journal has a header and one line per point
+    header, recs = read_journal(journal_path(out))
+    assert header["sweep"]["model"] == "lat" and len(recs) == 35
+
+
+def test_exact_map_matches_collide(tmp_path):
+    St, eps = np.array([2.0, 20.0]), np.array([1e-2])
+    ds = run_map(SweepSpec("lat", St, eps, exact=True), tmp_path / "e.nc", progress="none", workers=1).dataset
+    for i, s in enumerate(St):
+        c = ehdcollide.collide(s, 1e-2, model="lat")
+        # (the sweep runs with one BLAS thread: round-off may differ from this process)
+        assert ds["restitution"].values[i, 0] == pytest.approx(c.restitution, rel=1e-12)
+        assert ds["min_film"].values[i, 0] == pytest.approx(c.min_gap, rel=1e-9)
+        assert ds["escaped"].values[i, 0] == int(c.escaped)
+    assert "film closes" in str(ds["warnings"].values[1, 0])  # St = 20: the flagged singular end
+
+
+# -- journal and resume -----------------------------------------------------
+def test_resume_after_truncated_journal(tmp_path):
+    out = tmp_path / "m.nc"
+    spec = SweepSpec("lat", parse_grid("1:50:6"), parse_grid("1e-4:1e-1:5"))
+    full = run_map(spec, tmp_path / "full.nc", progress="none").dataset
+    sweep_chunk = sweep.BATCH_CHUNK
+    try:
+        sweep.BATCH_CHUNK = 4  # several journal writes
+        run_map(spec, out, progress="none")
+    finally:
+        sweep.BATCH_CHUNK = sweep_chunk
+    path = journal_path(out)
+    lines = open(path).read().splitlines(keepends=True)
+    # keep the header and 7 points, then half a line: a process killed while writing
+    with open(path, "w") as f:
+        f.writelines(lines[:8])
+        f.write(lines[8][: len(lines[8]) // 2])
+    os.remove(out)
+    res = run_map(spec, out, resume=True, progress="none")
+    assert res.n_skipped == 7 and res.n_computed == 30 - 7
+    same(res.dataset, full)
+    _, recs = read_journal(path)
+    assert len(recs) == 30 and len({(r["i"], r["j"]) for r in recs}) == 30
+    # all done: a resume computes nothing
+    again = run_map(spec, out, resume=True, progress="none")
+    assert again.n_computed == 0 and again.n_skipped == 30
+
+
+def test_resume_after_killed_process(tmp_path):
+    """A sweep in another process, killed by SIGKILL mid-run, then resumed."""
+    out = tmp_path / "k.nc"
+    args = [sys.executable, "-m", "ehdcollide.commands_sweep", "map", "--model", "lat", "--exact",
+            "--St", "2:20:3", "--eps", "1e-3,1e-2", "--out", str(out), "--workers", "1", "--quiet"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    path = journal_path(out)
+    t0 = time.monotonic()
+    try:
+        while time.monotonic() - t0 < 60:
+            if os.path.exists(path) and len(open(path).read().splitlines()) >= 3:  # header + 2 points
+                break
+            if proc.poll() is not None:
+                break
+            time.sleep(0.02)
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait()
+    done_before = len(read_journal(path)[1])
+    assert 2 <= done_before < 6, "the sweep finished before it could be killed"
+    spec = SweepSpec("lat", parse_grid("2:20:3"), parse_grid("1e-3,1e-2"), exact=True)
+    res = run_map(spec, out, resume=True, progress="none", workers=1)
+    assert res.n_skipped == done_before and res.n_computed == 6 - done_before
+    assert res.dataset.attrs["complete"] == 1
+
+
+def test_refuses_other_sweep_and_existing_journal(tmp_path):
+    out = tmp_path / "m.nc"
+    spec = SweepSpec("lat", [1.0, 2.0], [1e-3])
+    run_map(spec, out, progress="none")
+    with pytest.raises(InputError, match="--resume"):
+        run_map(SweepSpec("lat", [1.0, 2.0], [1e-3], {"ck": 0.3}), out, resume=True, progress="none")
+    with pytest.raises(InputError, match="different sweep"):
+        run_map(SweepSpec("lat", [1.0, 3.0], [1e-3]), out, resume=True, progress="none")
+    assert run_map(spec, out, overwrite=True, progress="none").n_computed == 2
+
+
+def test_corrupt_journal_line(tmp_path):
+    out = tmp_path / "m.nc"
+    run_map(SweepSpec("lat", [1.0, 2.0, 3.0], [1e-3]), out, progress="none")
+    path = journal_path(out)
+    lines = open(path).read().splitlines(keepends=True)
+    lines[1] = "{not json\n"
+    open(path, "w").writelines(lines)
+    with pytest.raises(InputError, match="line 2"):
+        read_journal(path)
+
+
+# -- failures ---------------------------------------------------------------
+def test_failing_point_recorded(tmp_path, monkeypatch):
+    from ehdcollide import api
+    from ehdcollide.models import rigid
+
+    def solve(St, eps):
+        if St == 2.0:
+            raise FloatingPointError("injected failure")
+        return rigid.solve(St, eps)
+
+    real = api._solver
+    monkeypatch.setattr(api, "_solver", lambda model: solve if model == "rigid" else real(model))
+    out = tmp_path / "f.nc"
+    spec = SweepSpec("rigid", [1.0, 2.0, 3.0], [1e-3, 1e-2])
+    res = run_map(spec, out, workers=1, progress="none")
+    ds = res.dataset
+    assert res.n_failed == 2 and res.n_computed == 6
+    assert (ds["outcome"].values[1] == -1).all() and (ds["outcome"].values[[0, 2]] == 0).all()
+    assert str(ds["status"].values[1, 0]) == "failed: FloatingPointError: injected failure"
+    assert np.isnan(ds["restitution"].values[1]).all() and (ds["restitution"].values[[0, 2]] == 0).all()
+    # failed points are done: a resume leaves them, --retry-failed recomputes them only
+    assert run_map(spec, out, resume=True, progress="none").n_computed == 0
+    monkeypatch.setattr(api, "_solver", real)
+    again = run_map(spec, out, resume=True, retry_failed=True, progress="none", workers=1)
+    assert again.n_computed == 2 and again.n_failed == 0
+
+
+def die_at_St2(model, options, St, eps):
+    """Kills its worker process at St = 2 (a crash no exception handler sees)."""
+    if St == 2.0:
+        os._exit(3)
+    return sweep.solve_point(model, options, St, eps)
+
+
+def test_killed_worker_recorded(tmp_path):
+    spec = SweepSpec("rigid", [1.0, 2.0, 3.0, 4.0], [1e-3])
+    ds = run_map(spec, tmp_path / "w.nc", workers=2, progress="none", solver=die_at_St2).dataset
+    assert list(ds["outcome"].values[:, 0]) == [0, -1, 0, 0]
+    assert "worker process died" in str(ds["status"].values[1, 0])
+
+
+# -- workers ----------------------------------------------------------------
+def test_one_and_two_workers_identical(tmp_path):
+    spec = SweepSpec("lat", [2.0, 8.0], [1e-3, 1e-2], exact=True)
+    a = run_map(spec, tmp_path / "a.nc", workers=1, progress="none").dataset
+    b = run_map(spec, tmp_path / "b.nc", workers=2, progress="none").dataset
+    same(a, b)
+    fast = SweepSpec("lat", parse_grid("0.5:100:20"), parse_grid("1e-5:1e-1:20"))
+    c = run_map(fast, tmp_path / "c.nc", workers=1, progress="none").dataset
+    d = run_map(fast, tmp_path / "d.nc", workers=2, progress="none").dataset
+    same(c, d)
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_identical(tmp_path):
+    spec = SweepSpec("lat", [2.0, 8.0], [1e-3, 1e-2], exact=True)
+    a = run_map(spec, tmp_path / "a.nc", workers=1, progress="none").dataset
+    b = run_map(spec, tmp_path / "b.nc", workers=2, scheduler="local", progress="none").dataset
+    same(a, b)
+    fast = SweepSpec("lat", parse_grid("1:10:4"), parse_grid("1e-4:1e-2:3"))
+    c = run_map(fast, tmp_path / "c.nc", workers=1, progress="none").dataset
+    d = run_map(fast, tmp_path / "d.nc", workers=2, scheduler="local", progress="none").dataset
+    same(c, d)
+
+
+def test_progress_lines(capsys, monkeypatch):
+    monkeypatch.setattr(sweep, "PROGRESS_INTERVAL", 0.0)
+    p = sweep.Progress(10, 2, "lines", stream=sys.stderr)
+    p.update(3)
+    p.close()
+    err = capsys.readouterr().err
+    assert "5/10 points" in err and "left" in err
+
+
+# -- the command ------------------------------------------------------------
+def cli(capsys, *args):
+    from ehdcollide.commands_sweep import main
+
+    code = main(list(args))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_map_command(capsys, tmp_path):
+    out, png = tmp_path / "m.nc", tmp_path / "m.png"
+    code, stdout, _ = cli(capsys, "map", "--model", "lat", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log",
+                          "--ck", "0.25", "--out", str(out), "--plot", str(png), "--json")
+    d = json.loads(stdout)
+    assert code == 0 and d["points"] == 48 and d["computed"] == 48 and d["stick"] + d["rebound"] == 48
+    assert d["stick"] > 0 and d["rebound"] > 0 and png.stat().st_size > 10_000
+    ds = open_map(out)
+    assert "--ck 0.25" in ds.attrs["command"] and ds.attrs["option_ck"] == 0.25
+    code, stdout, _ = cli(capsys, "map", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log", "--ck", "0.25",
+                          "--out", str(out), "--resume")
+    assert code == 0 and "computed 0, from the journal 48" in stdout
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--St", "1:2:x", "--eps", "1e-3"], "--St"),
+    (["--St", "1", "--eps", "0"], "--eps"),
+    (["--St", "1", "--eps", "1e-3", "--model", "foo"], "model"),
+    (["--St", "1", "--eps", "1e-3", "--model", "ehd", "--ck", "0.2"], "--ck"),
+    (["--St", "1", "--eps", "1e-3", "--ck", "0.9"], "--ck"),
+    (["--St", "1", "--eps", "1e-3", "--set", "bogus=1"], "bogus"),
+    (["--St", "1", "--eps", "1e-3", "--workers", "0"], "--workers"),
+    (["--St", "1", "--eps", "1e-3", "--retry-failed"], "--retry-failed"),
+])
+def test_map_command_errors(capsys, tmp_path, args, words):
+    code, _, err = cli(capsys, "map", "--out", str(tmp_path / "x.nc"), *args)
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1

@@ -1,0 +1,123 @@
+"""Critical Stokes numbers: bracketing and bisection, the fit of eq. (30), the command."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+import ehdcollide
+from ehdcollide import REBOUND_THRESHOLD
+from ehdcollide.batch import collide_many
+from ehdcollide.critical import PAPER_A, PAPER_B, critical_many, critical_stokes, fit_critical, paper_St_c
+from ehdcollide.params import InputError
+
+
+def e_batch(St, eps):
+    return float(collide_many([St], [eps]).restitution[0])
+
+
+def test_lat_bracket_one_eps():
+    r = critical_stokes(1e-3, "lat", tol=1e-3, escape=False)
+    lo, hi = r["St_c_bracket"]
+    assert hi / lo - 1 <= 1e-3 and lo < r["St_c"] < hi
+    assert e_batch(lo, 1e-3) <= REBOUND_THRESHOLD < e_batch(hi, 1e-3)
+    # the full LAT solver (Radau) agrees on either side of the bracket
+    assert not ehdcollide.collide(lo * 0.99, 1e-3, model="lat").rebound
+    assert ehdcollide.collide(hi * 1.01, 1e-3, model="lat").rebound
+    assert r["St_c"] == pytest.approx(1.6548, rel=2e-3)  # recorded: docs/sweeps.md
+    assert r["paper_St_c"] == pytest.approx(0.518 * math.log(1 / 0.025))
+    assert r["St_escape"] is None and r["St_escape_note"] == "not searched"
+
+
+def test_tolerance_is_honoured():
+    coarse = critical_stokes(1e-4, "lat", tol=0.05, escape=False)
+    fine = critical_stokes(1e-4, "lat", tol=1e-4, escape=False)
+    lo, hi = coarse["St_c_bracket"]
+    assert hi / lo - 1 <= 0.05 and lo <= fine["St_c"] <= hi
+    assert coarse["evaluations"] < fine["evaluations"]
+
+
+def test_lat_escape_not_found_is_explained():
+    r = critical_stokes(1e-3, "lat", St_max=20.0)
+    assert r["St_c"] is not None and r["St_escape"] is None
+    assert "no escape back to S0 up to St = 20" in r["St_escape_note"] and "suction" in r["St_escape_note"]
+
+
+def test_no_crossing_in_range():
+    r = critical_stokes(1e-3, "lat", St_min=5.0, St_max=50.0, escape=False)
+    assert r["St_c"] is None and "already at St = 5" in r["St_c_note"]
+    r = critical_stokes(1e-3, "rigid", St_max=10.0)
+    assert r["St_c"] is None and "no rebound" in r["St_c_note"] and "up to St = 10" in r["St_c_note"]
+
+
+def test_failed_collision_stops_the_search(monkeypatch):
+    from ehdcollide import api
+
+    def broken(St, eps):
+        raise ArithmeticError("injected")
+
+    real = api._solver
+    monkeypatch.setattr(api, "_solver", lambda m: broken if m == "rigid" else real(m))
+    r = critical_stokes(1e-3, "rigid")
+    assert r["St_c"] is None and "a collision failed" in r["St_c_note"] and "injected" in r["St_c_note"]
+    assert r["St_escape_note"].startswith("not searched")
+
+
+def test_fit_on_synthetic_data():
+    eps = np.array([1e-5, 1e-4, 1e-3, 1e-2])
+    St_c = 0.7 * np.log(1 / (12.0 * eps))
+    fit = fit_critical(eps, St_c)
+    assert fit["A"] == pytest.approx(0.7, rel=1e-12) and fit["B"] == pytest.approx(12.0, rel=1e-10)
+    assert fit["rms"] < 1e-12 and fit["n"] == 4 and (fit["paper_A"], fit["paper_B"]) == (PAPER_A, PAPER_B)
+    # eq. (30) itself, with noise and a missing point
+    rng = np.random.default_rng(1)
+    St_c = PAPER_A * np.log(1 / (PAPER_B * eps)) + rng.normal(0, 1e-3, eps.size)
+    fit = fit_critical(list(eps) + [1e-6], list(St_c) + [None])
+    assert fit["n"] == 4 and fit["A"] == pytest.approx(PAPER_A, abs=0.01) and fit["B"] == pytest.approx(PAPER_B, rel=0.2)
+    assert fit_critical([1e-3], [2.0]) is None and fit_critical([1e-3, 1e-2], [2.0, None]) is None
+
+
+def test_paper_St_c():
+    assert paper_St_c(1e-2) == pytest.approx(0.518 * math.log(4))
+    assert paper_St_c(0.05) is None
+
+
+@pytest.mark.parametrize("kw, words", [
+    (dict(tol=0), "tol"), (dict(tol=0.7), "tol"), (dict(St_min=10, St_max=1), "St_min"),
+    (dict(eps=-1), "eps"),
+])
+def test_bad_search(kw, words):
+    args = dict(eps=1e-3, model="lat")
+    args.update(kw)
+    with pytest.raises(InputError, match=words):
+        critical_stokes(args.pop("eps"), **args)
+
+
+def test_many_and_command(capsys):
+    from ehdcollide.commands_sweep import main
+
+    res = critical_many([1e-4, 1e-3], "lat", escape=False)
+    assert [r["eps"] for r in res] == [1e-4, 1e-3] and res[0]["fit"] == res[1]["fit"]
+    code = main(["critical", "--model", "lat", "--eps", "1e-4", "1e-3", "--no-escape", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and isinstance(out, list) and len(out) == 2
+    for o, r in zip(out, res):
+        assert o["eps"] == r["eps"] and o["St_c"] == r["St_c"] and "St_escape" in o
+        assert o["fit"]["A"] == pytest.approx(r["fit"]["A"])
+    code = main(["critical", "--model", "lat", "--eps", "1e-4", "1e-3", "--no-escape"])
+    text = capsys.readouterr().out
+    assert code == 0 and "A = " in text and "paper eq. (30): A = 0.518, B = 25" in text
+    code = main(["critical", "--model", "lat", "--eps", "abc"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--eps" in err and len(err.strip().splitlines()) == 1
+    code = main(["critical", "--model", "ehd", "--ck", "0.3", "--eps", "1e-3"])
+    assert code == 2 and "--ck" in capsys.readouterr().err
+
+
+def test_lat_rebounds_at_all_St_for_large_eps():
+    """LAT at eps = 0.01: the paper's start stores elastic energy that dominates at
+    small St, so the restitution never falls below the threshold (no St_c)."""
+    r = critical_stokes(1e-2, "lat", escape=False)
+    assert r["St_c"] is None and "already at St = 0.01" in r["St_c_note"]
+    assert collide_many(np.geomspace(0.01, 5, 30), 1e-2).restitution.min() > REBOUND_THRESHOLD

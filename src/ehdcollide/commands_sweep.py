@@ -249,7 +249,7 @@ def run_critical_command(args) -> int:
             if r[key] and r[key] != "not searched":
                 print(f"  eps={r['eps']:g}: {key[:-5]}: {r[key]}")
         for n in r["notes"][:3]:
-            print(f"  eps={r['eps']:g}: note: {n}")
+            print(f"  eps={r['eps']:g}: note: {n if len(n) <= 120 else n[:117] + '...'}")
     fit = res[0]["fit"]
     if fit:
         print(f"  fit St_c = A ln(1/(B eps)) over {fit['n']} eps: A = {fit['A']:.4g}, B = {fit['B']:.4g} "

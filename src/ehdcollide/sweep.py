@@ -913,9 +913,10 @@ def plot_map(ds, path: str) -> None:
         m = ax.pcolormesh(eps, St, np.ma.masked_invalid(e), shading="nearest", cmap="viridis",
                           vmin=0.0, vmax=max(1e-3, float(np.nanmax(e)) if np.isfinite(e).any() else 1.0))
         fig.colorbar(m, ax=ax, label="restitution coefficient e (max separating velocity / v0)")
-        ef = np.where(np.isfinite(e), e, 0.0)
+        # the threshold crossing interpolated in log10(e): sharp transitions
+        ef = np.log10(np.clip(np.where(np.isfinite(e), e, 0.0), 1e-12, None))
         try:
-            ax.contour(eps, St, ef, levels=[REBOUND_THRESHOLD], colors="w", linewidths=1.8)
+            ax.contour(eps, St, ef, levels=[math.log10(REBOUND_THRESHOLD)], colors="w", linewidths=1.8)
         except ValueError:
             pass
         esc = ds["escaped"].values

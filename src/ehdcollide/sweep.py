@@ -687,6 +687,21 @@ def run_map(spec: SweepSpec, out: str, *, workers: int | None = None, scheduler:
         raise InputError(f"--out: directory {parent} does not exist")
 
     ident = spec.identity()
+    client = cluster = None
+    if scheduler:  # connect before touching the journal
+        client, cluster = _connect(scheduler, workers)
+    try:
+        return _run_map(spec, out, jpath, ident, workers, client, resume, overwrite, retry_failed,
+                        progress, command, solver, max_points, t_start)
+    finally:
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+
+
+def _run_map(spec, out, jpath, ident, workers, client, resume, overwrite, retry_failed, progress,
+             command, solver, max_points, t_start):
     records: list = []
     header = None
     if os.path.exists(jpath) and not overwrite:
@@ -742,8 +757,8 @@ def run_map(spec: SweepSpec, out: str, *, workers: int | None = None, scheduler:
 
     try:
         tasks = list(_tasks(spec, todo_run, solver))
-        if scheduler:
-            _run_dask(tasks, on_result, scheduler, workers)
+        if client is not None:
+            _run_dask(tasks, on_result, client)
         elif spec.fast:
             _run_batch_local(tasks, on_result, workers)
         elif workers == 1 or len(tasks) <= 1:
@@ -846,24 +861,28 @@ def _chunk_failed(task, reason):
             for s, e in zip(task[1], task[2])]
 
 
-def _run_dask(tasks, on_result, scheduler, workers):
-    """The same tasks on a dask.distributed cluster (``"local"``: a LocalCluster)."""
+def _connect(scheduler: str, workers: int):
+    """``(client, cluster)`` for ``scheduler`` (``"local"``: a new LocalCluster)."""
     try:
         import distributed
     except ImportError:
         raise InputError("--scheduler: needs dask.distributed (pip install 'dask[distributed]')") from None
-    cluster = client = None
+    if scheduler == "local":
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None)
+        return distributed.Client(cluster), cluster
+    try:
+        return distributed.Client(scheduler, timeout=20), None
+    except Exception as exc:
+        raise InputError(f"--scheduler: cannot connect to {scheduler}: {_first_line(exc)}") from None
+
+
+def _run_dask(tasks, on_result, client):
+    """The same tasks on a dask.distributed cluster."""
+    import distributed
+
     running: dict = {}
     try:
-        if scheduler == "local":
-            cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                                               dashboard_address=None)
-            client = distributed.Client(cluster)
-        else:
-            try:
-                client = distributed.Client(scheduler, timeout=20)
-            except Exception as exc:
-                raise InputError(f"--scheduler: cannot connect to {scheduler}: {_first_line(exc)}") from None
         slots = max(1, sum(client.nthreads().values()))
         queue = list(reversed(tasks))
         while queue or running:
@@ -890,10 +909,6 @@ def _run_dask(tasks, on_result, scheduler, workers):
     finally:
         for fut in running:
             fut.cancel()
-        if client is not None:
-            client.close()
-        if cluster is not None:
-            cluster.close()
 
 
 # --------------------------------------------------------------------------

@@ -67,7 +67,8 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     case : PhysicalCase, optional
         Physical inputs (see :func:`ehdcollide.params.physical_case`).
     **options
-        Model options (``ck`` for ``lat``, default 0.25; solver settings), or
+        Model options (``ck`` for ``lat``, default 0.25, or ``"auto"`` for the
+        value calibrated against ``ehd``, see docs/sweeps.md; solver settings), or
         physical inputs by keyword: ``radius``, ``velocity``, ``gap``,
         ``material``, ``fluid``, ``viscosity``, ``E``, ``nu``, ``density``,
         ``radius2``, ``material2``, ``wall`` (strings with units accepted).
@@ -103,6 +104,12 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     if St is None or eps is None:
         raise InputError("St and eps: both are required (or give physical inputs)")
     St, eps = positive(St, "St"), positive(eps, "eps")
+    if options.get("ck") == "auto":
+        if model != "lat":
+            raise InputError(f"ck: 'auto' is calibrated for the lat model, not '{model}'")
+        from .calibration import auto_ck
+
+        options["ck"] = auto_ck(St, eps)
     solve = _solver(model)
     _check_options(model, solve, options)
     try:

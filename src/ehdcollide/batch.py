@@ -380,7 +380,7 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
         raise ValueError("rtol must be in (0, 1e-3]")
     St, eps, ck = np.broadcast_arrays(St, eps, ck)
     shape = St.shape
-    St, eps, ck = (np.ascontiguousarray(a, dtype=np.float64).ravel() for a in (St, eps, ck))
+    St, eps, ck = (np.array(a, dtype=np.float64).ravel() for a in (St, eps, ck))  # writeable copies
     n = St.size
     e = np.empty(n)
     amax = np.empty(n)

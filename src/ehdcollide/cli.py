@@ -15,6 +15,8 @@ import numpy as np
 
 from . import __version__
 from .api import MODELS, collide
+from .calibration import ck_argument
+from .commands_sweep import register as register_sweeps
 from .params import FLUIDS, MATERIALS, InputError, physical_case
 
 
@@ -55,7 +57,9 @@ def _add_collide(sub):
     p.add_argument("--model", default="lat", help=f"one of {', '.join(MODELS)} (default lat)")
     p.add_argument("--St", type=_number, help="Stokes number, eq. (28)")
     p.add_argument("--eps", type=_number, help="elasticity parameter, eq. (29)")
-    p.add_argument("--ck", type=_number, help="LAT outer-deformation coefficient, 0 < ck <= 0.5 (default 0.25)")
+    p.add_argument("--ck", type=ck_argument,
+                   help="LAT outer-deformation coefficient, 0 < ck <= 0.5 (default 0.25), or 'auto' "
+                        "(calibrated against the ehd model)")
     p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper (default hertz)")
     p.add_argument("--set", dest="settings", type=_setting, action="append", default=[],
                    metavar="KEY=VALUE", help="a solver setting of the model (repeatable)")
@@ -259,6 +263,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     _add_collide(sub)
+    register_sweeps(sub)
     _add_figures(sub)
     _add_materials(sub)
     return parser

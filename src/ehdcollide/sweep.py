@@ -314,9 +314,14 @@ def _worker_init():
     import signal
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "NUMBA_NUM_THREADS"):
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
         os.environ[var] = "1"
+    # numba is imported with the package already: its thread count is set at
+    # run time (changing NUMBA_NUM_THREADS now would be refused).
+    import numba
     from threadpoolctl import threadpool_limits
+
+    numba.set_num_threads(1)
 
     global _LIMITS
     _LIMITS = threadpool_limits(limits=1)

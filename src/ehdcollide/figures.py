@@ -66,6 +66,13 @@ def _label(model, ck=None):
     return names[model] if model in names else f"present, $c_k$ = {ck:g}"
 
 
+def _own(c: Collision):
+    """The part of a history the model computes itself: for the models closed by
+    F_v = F_e that is until the deformation has relaxed (the rigid continuation
+    after it, with its suction, is left out as in the paper's figures)."""
+    return slice(None) if c.model in ("ehd", "rigid") else c.alpha > 0
+
+
 def _velocity_axes(ax, runs, title):
     for model, ck, c in runs:
         style = _LAT_STYLE.get(ck, "-")
@@ -73,9 +80,11 @@ def _velocity_axes(ax, runs, title):
             ax.plot(c.t, c.v, "o", ms=3, mfc="none", color=MODEL_COLOURS["ehd"], label=_label(model),
                     markevery=max(1, len(c.t) // 40))
         else:
-            ax.plot(c.t, c.v, style, color=MODEL_COLOURS[model], label=_label(model, ck))
+            m = _own(c)
+            ax.plot(c.t[m], c.v[m], style, color=MODEL_COLOURS[model], label=_label(model, ck))
     ax.axhline(0, color="0.75", lw=0.7)
-    ax.set(xlabel=r"$v_0 t / S_0$", ylabel=r"$v / v_0$", title=title)
+    t_end = max(float(c.t[np.argmin(c.v)]) for _, _, c in runs)
+    ax.set(xlim=(0, 1.6 * t_end), xlabel=r"$v_0 t / S_0$", ylabel=r"$v / v_0$", title=title)
     ax.legend(frameon=False, fontsize=8)
 
 
@@ -140,7 +149,8 @@ def figure4(study):
             markevery=max(1, len(dsh.t) // 50))
     for ck in (0.5, 0.25):
         c = study.run("lat", 5, 0.01, ck=ck)
-        ax.plot(c.S, c.force, _LAT_STYLE[ck], color=MODEL_COLOURS["lat"], label=_label("lat", ck))
+        m = _own(c)
+        ax.plot(c.S[m], c.force[m], _LAT_STYLE[ck], color=MODEL_COLOURS["lat"], label=_label("lat", ck))
     ax.axhline(0, color="0.75", lw=0.7)
     ax.set(xlim=(-0.45, 1.05), xlabel=r"$S / S_0$", ylabel=r"$F_v / F_0$",
            title=r"Fig. 4: force, St = 5, $\epsilon$ = 0.01")
@@ -157,20 +167,30 @@ def figure5(study):
 
 
 def figure6(study):
-    """Critical Stokes number against eps from the ehd model, with eq. (30)."""
-    from .critical import critical_stokes
+    """Critical Stokes number against eps from the ehd model, with eq. (30) and a fit."""
+    from .critical import critical_stokes, fit_critical
 
     eps = np.array(study.preset["critical_eps"])
-    tol = study.preset["critical_tol"]
-    found = [critical_stokes("ehd", e, tol=tol, options=study.preset["ehd"]) for e in eps]
-    St_c = np.array([np.nan if f["St_c"] is None else f["St_c"] for f in found])
+    found = []
+    for e in eps:
+        if study.progress:
+            study.progress(f"critical St of ehd at eps={e:.3g}")
+        found.append(critical_stokes(float(e), "ehd", study.preset["ehd"],
+                                     tol=study.preset["critical_tol"], escape=False))
+    St_c = [f["St_c"] for f in found]
+    fit = fit_critical(eps, St_c)
     fig, ax = plt.subplots(figsize=(6, 4.2), layout="constrained")
-    ax.semilogx(eps, St_c, "o", color=MODEL_COLOURS["ehd"], mfc="none", label="DSH (ehd)")
+    ax.semilogx(eps, [np.nan if s is None else s for s in St_c], "o", color=MODEL_COLOURS["ehd"],
+                mfc="none", label="DSH (ehd)")
     grid = np.geomspace(eps.min() / 2, min(eps.max() * 2, 0.039), 100)
     ax.semilogx(grid, 0.518 * np.log(1 / (25 * grid)), "k-", lw=1, label=r"eq. (30): $0.518\ln(1/25\epsilon)$")
+    if fit:
+        ax.semilogx(grid, fit["A"] * np.log(1 / (fit["B"] * grid)), ":", color=MODEL_COLOURS["ehd"],
+                    label=f"fit: {fit['A']:.3f} ln(1/{fit['B']:.3g}$\\epsilon$)")
     ax.set(xlabel=r"$\epsilon$", ylabel=r"$St_c$", title="Fig. 6: critical Stokes number of rebound")
     ax.legend(frameon=False, fontsize=8)
-    return fig, {"eps": eps.tolist(), "St_c": [f["St_c"] for f in found]}
+    return fig, {"eps": eps.tolist(), "St_c": St_c, "fit": fit,
+                 "tol": study.preset["critical_tol"]}
 
 
 def restitution_sweep(study):
@@ -187,13 +207,14 @@ def figure7(study, sweep):
     """Restitution against St for several eps: DSH (ehd), ck = 0.25 and Wells."""
     fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
     St = np.array(sweep["St"])
-    for i, (eps, ls) in enumerate(zip(sweep["eps"], ("-", "--", ":", "-.", (0, (5, 1))))):
-        ax.semilogx(St, sweep["e"]["ehd"][i], "o", mfc="none", color=MODEL_COLOURS["ehd"],
-                    label="DSH (ehd)" if i == 0 else None)
+    styles = zip(sweep["eps"], ("-", "--", ":", "-.", (0, (5, 1))), "os^Dv")
+    for i, (eps, ls, marker) in enumerate(styles):
+        ax.semilogx(St, sweep["e"]["ehd"][i], marker, mfc="none", color=MODEL_COLOURS["ehd"],
+                    label=f"DSH (ehd), $\\epsilon$ = {eps:g}")
         ax.semilogx(St, sweep["e"]["lat"][i], ls, color=MODEL_COLOURS["lat"],
                     label=f"present, $c_k$ = 0.25, $\\epsilon$ = {eps:g}")
         ax.semilogx(St, sweep["e"]["wells"][i], ls, color=MODEL_COLOURS["wells"], lw=0.9,
-                    label="Wells" if i == 0 else None)
+                    label=f"Wells, $\\epsilon$ = {eps:g}")
     ax.set(xlabel="St", ylabel="e (restitution coefficient)", ylim=(0, 1),
            title="Fig. 7: restitution coefficients")
     ax.legend(frameon=False, fontsize=7)
@@ -205,28 +226,21 @@ def figure8(study):
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), layout="constrained")
     for col, (eps, tag) in enumerate(((1e-3, "a"), (1e-4, "b"))):
         rig, lat = study.run("rigid", 5, eps), study.run("lat", 5, eps, ck=0.25)
+        lat_phase = _own(lat)
+        t_end = float(lat.t[lat_phase][-1])
         for row, (attr, ylabel) in enumerate((("v", r"$v / v_0$"), ("force", r"$F_v / F_0$"))):
             ax = axes[row, col]
-            ax.plot(lat.t, getattr(lat, attr), "-", color=MODEL_COLOURS["lat"], label=_label("lat", 0.25))
+            ax.plot(lat.t[lat_phase], getattr(lat, attr)[lat_phase], "-", color=MODEL_COLOURS["lat"],
+                    label=_label("lat", 0.25))
             ax.plot(rig.t, getattr(rig, attr), "--", color=MODEL_COLOURS["rigid"], label=_label("rigid"))
             ax.axhline(0, color="0.75", lw=0.7)
-            ax.set(xlim=(0, max(6.0, float(lat.t[np.argmin(lat.v)]) * 1.3)), xlabel=r"$v_0 t / S_0$",
+            ax.set(xlim=(0, 1.3 * t_end), xlabel=r"$v_0 t / S_0$",
                    ylabel=ylabel, title=f"Fig. 8({tag}): St = 5, $\\epsilon$ = {eps:g}")
             ax.legend(frameon=False, fontsize=8)
     return fig
 
 
 # -- the claims of section 4 ----------------------------------------------------
-
-
-def _best_ck(St, eps, e_target):
-    """ck in (0, 0.5] whose LAT restitution is closest to ``e_target`` (batch kernel)."""
-    from .batch import collide_many
-
-    ck = np.linspace(0.02, 0.5, 49)
-    e = collide_many(St, eps, ck).restitution
-    i = int(np.argmin(np.abs(e - e_target)))
-    return float(ck[i]), float(e[i])
 
 
 def claims(study, sweep, crit) -> list[dict]:
@@ -241,21 +255,25 @@ def claims(study, sweep, crit) -> list[dict]:
         "detail": f"e = {e_dsh:.4f} (ehd), {e50:.4f} (ck = 0.5), {e25:.4f} (ck = 0.25): "
                   + ("both under-damped (rebound faster than ehd)" if e25 > e_dsh else "as the paper says"),
     })
-    best = []
-    for i, eps in enumerate(sweep["eps"]):
-        for j, St in enumerate(sweep["St"]):
-            e_ehd = sweep["e"]["ehd"][i][j]
-            if e_ehd > 0.02:
-                best.append((St, eps, e_ehd, *_best_ck(St, eps, e_ehd)))
-    cks = np.array([b[3] for b in best])
+    from .calibration import CK_MAX, CK_MIN, per_point_ck
+
+    pts = [(St, eps, sweep["e"]["ehd"][i][j]) for i, eps in enumerate(sweep["eps"])
+           for j, St in enumerate(sweep["St"]) if sweep["e"]["ehd"][i][j] > 0.02]
+    St_p, eps_p, e_p = (np.array(x, dtype=float) for x in zip(*pts))
+    found = per_point_ck(St_p, eps_p, e_p)
+    cks = np.array([ck for ck, _ in found if ck is not None])
+    unmatched = sum(ck is None for ck, _ in found)
     out.append({
         "claim": "ck = 0.25 is optimal for the maximum rebound velocity, for all St and eps",
-        "numbers": {"points": len(best), "best_ck_min": float(cks.min()), "best_ck_max": float(cks.max()),
-                    "best_ck_median": float(np.median(cks)),
-                    "per_point": [{"St": b[0], "eps": b[1], "e_ehd": b[2], "best_ck": b[3]} for b in best]},
-        "holds": bool(np.all(np.abs(cks - 0.25) <= 0.05)),
-        "detail": f"the ck matching ehd's restitution ranges over {cks.min():.2f}-{cks.max():.2f} "
-                  f"(median {np.median(cks):.2f}) on {len(best)} rebounding points",
+        "numbers": {"points": len(pts), "unmatched": unmatched,
+                    "best_ck_min": float(cks.min()) if cks.size else None,
+                    "best_ck_max": float(cks.max()) if cks.size else None,
+                    "per_point": [{"St": a, "eps": b, "e_ehd": c, "best_ck": ck, "note": note}
+                                  for (a, b, c), (ck, note) in zip(pts, found)]},
+        "holds": bool(unmatched == 0 and np.all(np.abs(cks - 0.25) <= 0.05)),
+        "detail": (f"the ck whose LAT restitution equals ehd's ranges over {cks.min():.2f}-{cks.max():.2f} "
+                   f"on {cks.size} of {len(pts)} rebounding points" if cks.size else "no point matched")
+                  + (f"; at {unmatched} no ck in [{CK_MIN}, {CK_MAX}] brings LAT down to ehd" if unmatched else ""),
     })
     dsh, lat = study.run("ehd", 5, 0.01), study.run("lat", 5, 0.01, ck=0.25)
     t0 = dsh.t[np.argmax(dsh.alpha)]
@@ -286,12 +304,15 @@ def claims(study, sweep, crit) -> list[dict]:
     rel = np.abs(St_c[ok] - eq30[ok]) / eq30[ok]
     out.append({
         "claim": "eq. (30), St_c = 0.518 ln(1/(25 eps)), gives the critical Stokes number",
-        "numbers": {"eps": eps_c.tolist(), "St_c_ehd": crit["St_c"], "eq30": eq30.tolist()},
+        "numbers": {"eps": eps_c.tolist(), "St_c_ehd": crit["St_c"], "eq30": eq30.tolist(),
+                    "fit": crit.get("fit")},
         "holds": bool(ok.any() and rel.max() < 0.1),
         "detail": "ehd St_c " + ", ".join(f"{s:.3g} (eq. 30: {q:.3g})" for s, q in zip(St_c, eq30))
-                  + f" for eps = {', '.join(f'{e:g}' for e in eps_c)}",
+                  + f" for eps = {', '.join(f'{e:g}' for e in eps_c)}"
+                  + (f"; fit A = {crit['fit']['A']:.3f}, B = {crit['fit']['B']:.3g} (paper 0.518, 25)"
+                     if crit.get("fit") else ""),
     })
-    rig, lat4, dsh4 = study.run("rigid", 5, 1e-4), study.run("lat", 5, 1e-4), study.run("ehd", 5, 1e-4)
+    rig, lat4, dsh4 = study.run("rigid", 5, 1e-4), study.run("lat", 5, 1e-4, ck=0.25), study.run("ehd", 5, 1e-4)
     approach = lat4.t <= lat4.t[np.argmax(lat4.alpha)]
     dv = np.abs(np.interp(lat4.t[approach], rig.t, rig.v) - lat4.v[approach])
     out.append({

@@ -5,7 +5,7 @@ Prints (measured, nothing asserted):
 * the 100 x 100 lat map (St 0.5..100, eps 1e-5..1e-1, log; batch kernel,
   journal, NetCDF) through :func:`ehdcollide.sweep.run_map` in this process,
   first call (numba cache load, xarray import) and again, and the same as a
-  fresh command in a subprocess (``python -m ehdcollide.commands_sweep map``,
+  fresh command in a subprocess (``python -m ehdcollide.cli map``,
   Python start and imports included);
 * the full-ehd map throughput in points per minute on ``--workers`` processes
   (default: all cores), pool start included, over a grid of St 1..100 x
@@ -43,7 +43,7 @@ def main(argv):
                   f"({r.n_computed} points, {r.n_failed} failed, file {os.path.getsize(out) / 1e3:.0f} kB)")
         out = os.path.join(tmp, "lat_cli.nc")
         t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "ehdcollide.commands_sweep", "map", "--model", "lat",
+        subprocess.run([sys.executable, "-m", "ehdcollide.cli", "map", "--model", "lat",
                         "--St", "0.5:100:100:log", "--eps", "1e-5:1e-1:100:log", "--out", out, "--quiet"],
                        check=True, stdout=subprocess.DEVNULL)
         print(f"lat 100 x 100 map as a command (subprocess, imports included): {time.perf_counter() - t0:.2f} s")

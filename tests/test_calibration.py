@@ -7,8 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from ehdcollide import calibration
-from ehdcollide.calibration import (CK_MAX, CK_MIN, DATA_FILE, auto_ck, calibrate, ck_argument,
+from ehdcollide.calibration import (CK_MAX, CK_MIN, auto_ck, calibrate, ck_argument,
                                     lat_restitution, load_calibration, write_calibration)
 from ehdcollide.params import InputError
 
@@ -111,7 +110,7 @@ def test_ck_argument():
 
 def test_calibrate_command_tiny_grid(capsys, tmp_path):
     """Against the Wells model (~0.6 s a point) on two points, in this process."""
-    from ehdcollide.commands_sweep import main
+    from ehdcollide.cli import main
 
     out = tmp_path / "ck.json"
     code = main(["calibrate", "--against", "wells", "--St", "5,10", "--eps", "1e-2", "--workers", "1",

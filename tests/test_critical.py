@@ -95,7 +95,7 @@ def test_bad_search(kw, words):
 
 
 def test_many_and_command(capsys):
-    from ehdcollide.commands_sweep import main
+    from ehdcollide.cli import main
 
     res = critical_many([1e-4, 1e-3], "lat", escape=False)
     assert [r["eps"] for r in res] == [1e-4, 1e-3] and res[0]["fit"] == res[1]["fit"]

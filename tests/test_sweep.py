@@ -116,7 +116,7 @@ def test_resume_after_truncated_journal(tmp_path):
 def test_resume_after_killed_process(tmp_path):
     """A sweep in another process, killed by SIGKILL mid-run, then resumed."""
     out = tmp_path / "k.nc"
-    args = [sys.executable, "-m", "ehdcollide.commands_sweep", "map", "--model", "lat", "--exact",
+    args = [sys.executable, "-m", "ehdcollide.cli", "map", "--model", "lat", "--exact",
             "--St", "2:20:3", "--eps", "1e-3,1e-2", "--out", str(out), "--workers", "1", "--quiet"]
     proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     path = journal_path(out)
@@ -237,7 +237,7 @@ def test_progress_lines(capsys, monkeypatch):
 
 # -- the command ------------------------------------------------------------
 def cli(capsys, *args):
-    from ehdcollide.commands_sweep import main
+    from ehdcollide.cli import main
 
     code = main(list(args))
     out, err = capsys.readouterr()

@@ -360,34 +360,3 @@ def register(sub):
     register_map(sub)
     register_critical(sub)
     register_calibrate(sub)
-
-
-def build_parser():
-    """``ehd``'s parser with these commands (until cli.py registers them itself)."""
-    from .cli import build_parser as base
-
-    parser = base()
-    sub = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
-    if "map" not in sub.choices:
-        register(sub)
-    return parser
-
-
-def main(argv=None) -> int:
-    """As ``ehdcollide.cli.main``, with these commands."""
-    try:
-        args = build_parser().parse_args(argv)
-        return args.run(args)
-    except InputError as exc:
-        print(f"ehd: error: {exc}", file=sys.stderr)
-        return 2
-    except RuntimeError as exc:
-        print(f"ehd: solver failed: {str(exc).splitlines()[0]}", file=sys.stderr)
-        return 1
-    except OSError as exc:
-        print(f"ehd: error: {exc.filename}: {exc.strerror}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

@@ -39,7 +39,6 @@ import concurrent.futures as cf
 import json
 import math
 import os
-import re
 import shlex
 import sys
 import time

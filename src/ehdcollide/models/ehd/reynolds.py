@@ -83,7 +83,7 @@ class System:
     def g(self, y: np.ndarray, H: np.ndarray) -> np.ndarray:
         """Right-hand sides (rows < N: Reynolds; N: far field; then X, V)."""
         n = self.n
-        Pi, X, V = y[:n], y[n], y[n + 1]
+        Pi, V = y[:n], y[n + 1]
         Hf = 0.5 * (H[:-1] + H[1:]) - self.dface
         Q = self.cface * Hf**3 * np.diff(Pi)
         out = np.empty(self.size)

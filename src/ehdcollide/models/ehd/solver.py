@@ -40,7 +40,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ...trajectory import REBOUND_THRESHOLD, Collision
+from ...trajectory import Collision
 from .grid import hertz_radius, make_grid
 from .integrator import BDF2, StepFailure
 from .kernel import elastic_matrix

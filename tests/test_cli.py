@@ -72,3 +72,12 @@ def test_console_script_runs():
     proc = subprocess.run([sys.executable, "-m", "ehdcollide.cli", "collide", "--St", "nan", "--eps", "1"],
                           capture_output=True, text=True)
     assert proc.returncode == 2 and proc.stderr.count("\n") == 1
+
+
+def test_model_warnings_reach_the_json_not_stderr(capsys):
+    # A deliberately coarse ehd grid is flagged as under-resolved.
+    code, out, err = run(capsys, "collide", "--model", "ehd", "--St", "5", "--eps", "0.01",
+                         "--set", "n_grid=60", "--set", "rtol=1e-3", "--json")
+    d = json.loads(out)
+    assert code == 0 and err == ""
+    assert d["status"] != "ok" and any("under-resolved" in w for w in d["warnings"])

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import inspect
 import math
+import warnings
 
 from .params import InputError, PhysicalCase, physical_case, positive
 from .trajectory import Collision
@@ -113,11 +114,19 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     solve = _solver(model)
     _check_options(model, solve, options)
     try:
-        result = solve(St, eps, **options)
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always", RuntimeWarning)
+            result = solve(St, eps, **options)
     except InputError:
         raise
     except ValueError as exc:  # a model's own check of its settings
         raise InputError(str(exc).splitlines()[0]) from exc
+    # A model's warnings travel with its result (and reach the caller too).
+    for w in caught:
+        text = str(w.message)
+        if issubclass(w.category, RuntimeWarning) and text not in result.warnings:
+            result.warnings.append(text)
+        warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     if case is not None:
         result.scales = case.scales
     return result

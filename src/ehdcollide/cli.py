@@ -10,6 +10,7 @@ import json
 import math
 import os
 import sys
+import warnings
 
 import numpy as np
 
@@ -122,7 +123,9 @@ def _run_collide(args) -> int:
         )
     elif args.St is None or args.eps is None:
         raise InputError("--St and --eps are both required (or give physical inputs)")
-    result = collide(args.St, args.eps, model=args.model, case=case, **options)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # they are in the result's warnings, printed below
+        result = collide(args.St, args.eps, model=args.model, case=case, **options)
 
     summary = result.summary()
     if case is not None:

@@ -45,7 +45,7 @@ def test_lat_matches_independent_integration(St, eps, ck):
     np.testing.assert_allclose(c.S[phase], S, atol=1e-6)
 
 
-@pytest.mark.parametrize("St,eps", [(0.5, 0.01), (5, 0.01), (20, 0.01), (100, 1e-5)])
+@pytest.mark.parametrize("St,eps", [(0.5, 1e-5), (0.5, 0.01), (5, 0.01), (20, 0.01), (100, 1e-5), (100, 0.1)])
 def test_energy_identity(St, eps):
     c = collide(St=St, eps=eps, model="lat")
     total = St * c.v**2 / 2 + c.extra["elastic_energy"] + c.extra["dissipated"]

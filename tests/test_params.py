@@ -44,7 +44,7 @@ def test_unequal_spheres():
 
 
 def test_units_and_errors():
-    assert quantity("10um", "m", "gap") == pytest.approx(1e-5)
+    assert quantity("10um", "m", "gap") == 1e-5  # no conversion noise
     assert quantity("0.05m/s", "m/s", "v") == pytest.approx(0.05)
     assert quantity("3.6 km/hour", "m/s", "v") == pytest.approx(1.0)
     assert quantity(0.002, "m", "r") == 0.002

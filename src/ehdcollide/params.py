@@ -112,7 +112,8 @@ def quantity(value, unit: str, name: str) -> float:
         import pint
 
         try:
-            value = value.to(unit).magnitude
+            # 15 digits: drop the last-bit noise of the unit conversion (10 um -> 1e-05 m)
+            value = float(f"{float(value.to(unit).magnitude):.15g}")
         except pint.DimensionalityError:
             raise InputError(f"{name}: '{value}' is not in units of {unit}") from None
     try:

@@ -120,13 +120,31 @@ def test_out_of_range_no_force_and_entry_consistent():
     F = law.step(st, [1e-3, 5e-5, 1e-3], [0.1, -0.1, 0.0], 1e-7)
     np.testing.assert_array_equal(F, 0.0)
     np.testing.assert_array_equal(st.phase, OUT)
-    # a pair just inside the cut-off, approaching: the force is eq. (7) there
-    st = law.new_state(1)
+    # a pair just inside the cut-off, approaching: with no onset ramp the force
+    # is eq. (7) there (the paper's start); with the default ramp it is small
     v, S = 0.2, 0.999 * law.cutoff
     dt = 1e-3 * law.cutoff / v
-    F = law.step(st, S, v, dt)[0]
-    assert st.phase[0] == LAT
-    assert F == pytest.approx(6 * math.pi * law.eta * law.R**2 * v / S, rel=0.02)
+    for ramp in (0.0, law.ramp):
+        st = law.new_state(1)
+        F = glass_in_oil(ramp=ramp).step(st, S, v, dt)[0]
+        ratio = F / (6 * math.pi * law.eta * law.R**2 * v / S)
+        assert st.phase[0] == LAT
+        # the ramp over this step (S from 0.999 to 0.998 S_c) averages 0.016
+        assert ratio == pytest.approx(1.0, rel=0.02) if ramp == 0.0 else 0.01 < ratio < 0.025
+
+
+def test_force_sets_in_continuously_at_the_cutoff():
+    v = 0.5
+    for ramp in (0.0, 0.02):
+        law = glass_in_oil(ramp=ramp)
+        F0 = law.force_scale(v)  # the rigid force at the cut-off
+        dt = 0.02 * law.cutoff / v / 50  # 50 steps across the outer 2 %
+        _, Fs, ph = drive(law, v, dt, n_max=200)
+        first = Fs[np.argmax(ph == LAT) + 1]  # the first whole step in range
+        if ramp == 0.0:
+            assert first == pytest.approx(F0, rel=0.05)  # the paper's start: a jump
+        else:
+            assert abs(first) < 0.01 * F0 and np.abs(np.diff(Fs[:150])).max() < 0.05 * F0
 
 
 def test_table_error_on_random_off_grid_points():

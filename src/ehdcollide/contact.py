@@ -41,11 +41,13 @@ zero at the switch and become eq. (7) once the film has opened well beyond
 ``S_sw`` (within 1% at ``S = 100 S_sw``); ``delta`` (a roughness height, the
 smallest film the rigid phase starts from) bounds the suction. The force is
 therefore continuous in time at LAT -> RIGID and at RIGID -> LAT (equal by
-construction). It is not continuous at the cut-off itself: entering, it jumps
-from 0 to the rigid force ``6 pi eta R*^2 v / S_c`` (the paper's start), and
-leaving, from ``6 pi eta R*^2 v / S_c (1 - S_sw/S_c)`` to 0. Choose ``S_c`` so
-that this force is small beside the contact forces (it is ``S_c/S_min`` times
-smaller than the rigid force at the thinnest film).
+construction). At the cut-off itself the paper's start would jump from 0 to
+the rigid force ``6 pi eta R*^2 v / S_c``; the force on the bodies is instead
+``phi(S)`` times the model's force, a smoothstep from 0 at ``S_c`` to 1 at
+``(1 - ramp) S_c`` (``ramp`` 2 % by default; the film's own state, ``F_v =
+F_e``, is that of the model). That makes the force continuous at entry and at
+exit, and moves the restitution by less than 1e-3 ``v0`` (measured: +2.3e-4
+at ``St = 22``, +3e-5 at ``St = 4.4``). ``ramp = 0`` restores the jump.
 
 Time stepping
 -------------
@@ -81,34 +83,58 @@ OUT, LAT, RIGID = 0, 1, 2
 
 #: Relative tolerance of the sub-steps.
 RTOL = 1e-6
+#: Default onset of the force: the outer 2 % of the cut-off (see ContactLaw).
+RAMP = 0.02
 #: Sub-steps allowed per pair and DEM step.
 MAX_SUBSTEPS = 10_000
 
 
 @njit(cache=True)
-def _f(phase, x0, x1, x2, k, ck, St, ssw):
-    """Rates of ``(A, V, y)`` (LAT) or ``(ln S, V, -)`` (RIGID), dimensionless."""
-    if phase == LAT:
-        dA, dV, dy, _ = rates(x0, x1, x2, k, ck, St)
-        return dA, dV, dy
-    iS = math.exp(-x0)
-    F = x1 * iS * (1.0 - ssw * iS)  # eq. (7) with the onset factor
-    return -x1 * iS, -F / St, 0.0
+def _ramp(S, w):
+    """``(phi, dphi/dS)``: the force's onset over the outer ``w`` of the range.
+
+    ``phi = 1`` for ``S <= 1 - w``, a smoothstep down to ``phi = 0`` at the
+    cut-off ``S = 1`` (``S`` in units of ``S_c``); ``w = 0`` turns it off.
+    """
+    if w <= 0.0 or S <= 1.0 - w:
+        return 1.0, 0.0
+    if S >= 1.0:
+        return 0.0, 0.0
+    u = (S - (1.0 - w)) / w
+    return 1.0 - u * u * (3.0 - 2.0 * u), -6.0 * u * (1.0 - u) / w
 
 
 @njit(cache=True)
-def _jac(phase, x0, x1, x2, k, ck, St, ssw, J):
+def _f(phase, x0, x1, x2, k, ck, St, ssw, w):
+    """Rates of ``(A, V, y)`` (LAT) or ``(ln S, V, -)`` (RIGID), dimensionless."""
+    if phase == LAT:
+        dA, dV, dy, _ = rates(x0, x1, x2, k, ck, St)
+        phi, _ = _ramp(math.exp(x2) - x0, w)
+        return dA, phi * dV, dy
+    iS = math.exp(-x0)
+    phi, _ = _ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - ssw * iS)  # eq. (7) with the onset factor
+    return -x1 * iS, -phi * F / St, 0.0
+
+
+@njit(cache=True)
+def _jac(phase, x0, x1, x2, k, ck, St, ssw, w, J):
     if phase == LAT:
         JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(x0, x1, x2, k, ck, St)
+        h = math.exp(x2)
+        phi, dphi = _ramp(h - x0, w)
+        dV = -k * max(x0, 0.0) ** 1.5 / St  # the unramped dV/dT of rates()
         J[0, 0], J[0, 1], J[0, 2] = JAA, JAV, JAy
-        J[1, 0], J[1, 1], J[1, 2] = JVA, 0.0, 0.0
+        J[1, 0], J[1, 1], J[1, 2] = phi * JVA - dV * dphi, 0.0, dV * dphi * h  # S = h - A
         J[2, 0], J[2, 1], J[2, 2] = JyA, JyV, Jyy
         return
     iS = math.exp(-x0)
+    phi, dphi = _ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - ssw * iS)
     J[:, :] = 0.0
     J[0, 0], J[0, 1] = x1 * iS, -iS
-    J[1, 0] = -x1 * (-iS + 2.0 * ssw * iS * iS) / St
-    J[1, 1] = -(iS - ssw * iS * iS) / St
+    J[1, 0] = -(phi * x1 * (-iS + 2.0 * ssw * iS * iS) + F * dphi / iS) / St  # dS/dx0 = S
+    J[1, 1] = -phi * (iS - ssw * iS * iS) / St
 
 
 @njit(cache=True)
@@ -144,7 +170,7 @@ def _solve3(M, piv, b):
 
 
 @njit(cache=True)
-def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
+def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, Aref, rtol, a, c):
     """Advance ``x`` (in place) over dimensionless time ``T`` in ``phase``.
 
     Stops early when the deformation has relaxed (LAT; event 1) or the pair
@@ -158,7 +184,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
     b = np.empty(3)
     g = np.empty(3)
     xn = np.empty(3)
-    f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw)
+    f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
     t = 0.0
     n = 0
     rejected = False
@@ -167,7 +193,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
         n += 1
         last = hsub >= T - t
         dt = T - t if last else hsub
-        _jac(phase, x[0], x[1], x[2], k, ck, St, ssw, J)
+        _jac(phase, x[0], x[1], x[2], k, ck, St, ssw, w, J)
         fac = 1.0 / (dt * 0.25)
         for i in range(3):
             for j in range(3):
@@ -185,7 +211,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
             if i == 0:
                 r0, r1, r2 = f0, f1, f2
             else:
-                r0, r1, r2 = _f(phase, g[0], g[1], g[2], k, ck, St, ssw)
+                r0, r1, r2 = _f(phase, g[0], g[1], g[2], k, ck, St, ssw, w)
             b[0] = r0 + b[0] / dt
             b[1] = r1 + b[1] / dt
             b[2] = r2 + b[2] / dt
@@ -203,7 +229,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
             rejected = True
             continue
         x[0], x[1], x[2] = xn[0], xn[1], xn[2]
-        f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw)
+        f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
         t += dt
         grow = min(5.0, 0.9 / math.sqrt(math.sqrt(max(err, 1e-10))))
         if rejected:
@@ -229,7 +255,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, Aref, rtol, a, c):
 
 
 @njit(cache=True)
-def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, rtol):
+def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol):
     """One pair over one DEM step (SI). Returns the new state and the mean force."""
     a, c = _tableau()
     x = np.empty(3)
@@ -271,7 +297,7 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
         else:
             x[0], x[1], x[2] = math.log(h / Sc), V / v0, 0.0
         used, event, hs, n = _integrate(
-            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, Aref, rtol, a, c)
+            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, Aref, rtol, a, c)
         subs += n
         hsub = hs * t0
         t_left -= used * t0
@@ -299,11 +325,11 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
 
 
 @njit(parallel=True, cache=True)
-def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, rtol, force, subs):
+def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol, force, subs):
     for i in prange(phase.shape[0]):
         (phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], force[i], subs[i]) = _pair_step(
             phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], gap[i], v[i], dt,
-            R, m, E, eta, Sc, delta, ck, rtol)
+            R, m, E, eta, Sc, delta, ck, w, rtol)
 
 
 @dataclass
@@ -365,10 +391,16 @@ class ContactLaw:
         Densities (kg/m^3), used for a mass not given (spheres).
     ck : float
         The LAT coefficient of eq. (18), default 0.25.
+    ramp : float
+        Fraction of the cut-off over which the force sets in (default
+        :data:`RAMP`): the force on the bodies is ``phi(S)`` times the model's,
+        a smoothstep from 0 at ``S_c`` to 1 at ``(1 - ramp) S_c``, so that it
+        is continuous at the cut-off. ``0`` gives the paper's start exactly
+        (a jump to the rigid force at ``S_c``).
     """
 
     def __init__(self, R1, R2, E1, nu1, E2, nu2, eta, cutoff, *, min_film=None,
-                 m1=None, m2=None, rho1=None, rho2=None, ck=DEFAULT_CK, rtol=RTOL):
+                 m1=None, m2=None, rho1=None, rho2=None, ck=DEFAULT_CK, ramp=RAMP, rtol=RTOL):
         R1 = _positive("R1", R1)
         R2 = _positive("R2", R2, allow_inf=True)
         E1 = _positive("E1", E1)
@@ -391,6 +423,9 @@ class ContactLaw:
         if not 0.0 < ck <= 0.5:
             raise ValueError("ck must satisfy 0 < ck <= 0.5")
         self.ck = float(ck)
+        if not (math.isfinite(ramp) and 0.0 <= ramp < 1.0):
+            raise ValueError(f"ramp must be in [0, 1), got {ramp}")
+        self.ramp = float(ramp)
         self.rtol = float(rtol)
         self.R = 1.0 / (1.0 / R1 + 1.0 / R2)
         self.m = 1.0 / (1.0 / masses[0] + 1.0 / masses[1])
@@ -444,6 +479,6 @@ class ContactLaw:
         subs = np.empty(n, dtype=np.int64)
         _step_kernel(state.phase, state.film, state.alpha, state.v0, state.s_switch, state.substep,
                      gap, v, dt, self.R, self.m, self.E, self.eta, self.cutoff, self.min_film,
-                     self.ck, self.rtol, force, subs)
+                     self.ck, self.ramp, self.rtol, force, subs)
         self.last_substeps = subs
         return force

@@ -199,7 +199,7 @@ def _readable(s: dict) -> str:
         ]
     width = max(len(r[0]) for r in rows)
     lines += [f"  {name:<{width}}  {_fmt(value)}" for name, value in rows]
-    if s["status"] != "ok":
+    if s["status"] != "ok" and not any(s["status"] in w for w in s["warnings"]):
         lines.append(f"  status: {s['status']}")
     lines += [f"  warning: {w}" for w in s["warnings"]]
     return "\n".join(lines)

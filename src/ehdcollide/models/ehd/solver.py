@@ -256,6 +256,8 @@ def _finish(sys, integ, opt, St, eps, out, status, e_at_S0):
     if jump > 0.25:
         notes.append(f"pressure changes by {100 * jump:.0f}% of its peak between grid "
                      "nodes (under-resolved)")
+    if notes:  # resolution notes: say how to resolve them
+        notes[-1] += f"; rerun with a finer grid, e.g. n_grid={2 * opt['n_grid']} (ehd --set n_grid=...)"
     if status != "ok" or notes:
         status = "; ".join(([status] if status != "ok" else []) + notes)
         warnings.warn(f"ehd St={St:g} eps={eps:g}: {status}", RuntimeWarning, stacklevel=2)

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import os
 import sys
 import warnings
@@ -16,6 +15,7 @@ import numpy as np
 
 from . import __version__
 from .api import MODELS, collide
+from .argtypes import number, setting
 from .calibration import ck_argument
 from .commands_sweep import register as register_sweeps
 from .params import FLUIDS, MATERIALS, InputError, physical_case
@@ -28,27 +28,6 @@ class _Parser(argparse.ArgumentParser):
         raise InputError(message)
 
 
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: '{text}'") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got '{text}'")
-    return value
-
-
-def _setting(text: str):
-    key, sep, value = text.partition("=")
-    if not sep or not key:
-        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got '{text}'")
-    try:
-        value = int(value)
-    except ValueError:
-        value = _number(value)
-    return key, value
-
-
 def _add_collide(sub):
     p = sub.add_parser(
         "collide", help="one collision",
@@ -56,18 +35,18 @@ def _add_collide(sub):
         epilog=f"materials: {', '.join(MATERIALS)}. fluids: {', '.join(FLUIDS)}.",
     )
     p.add_argument("--model", default="lat", help=f"one of {', '.join(MODELS)} (default lat)")
-    p.add_argument("--St", type=_number, help="Stokes number, eq. (28)")
-    p.add_argument("--eps", type=_number, help="elasticity parameter, eq. (29)")
+    p.add_argument("--St", type=number, help="Stokes number, eq. (28)")
+    p.add_argument("--eps", type=number, help="elasticity parameter, eq. (29)")
     p.add_argument("--ck", type=ck_argument,
                    help="LAT outer-deformation coefficient, 0 < ck <= 0.5 (default 0.25), or 'auto' "
                         "(calibrated against the ehd model)")
     p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper (default hertz)")
-    p.add_argument("--set", dest="settings", type=_setting, action="append", default=[],
+    p.add_argument("--set", dest="settings", type=setting, action="append", default=[],
                    metavar="KEY=VALUE", help="a solver setting of the model (repeatable)")
     g = p.add_argument_group("physical inputs (bare numbers are SI; units such as 1mm, 0.05m/s, 10um)")
     g.add_argument("--material", help="sphere material")
     g.add_argument("--E", help="Young's modulus (overrides the material's)")
-    g.add_argument("--nu", type=_number, help="Poisson ratio (overrides the material's)")
+    g.add_argument("--nu", type=number, help="Poisson ratio (overrides the material's)")
     g.add_argument("--density", help="density (overrides the material's)")
     g.add_argument("--radius", help="sphere radius")
     g.add_argument("--radius2", help="radius of the second sphere (default: the same)")

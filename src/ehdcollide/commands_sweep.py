@@ -5,58 +5,20 @@
 each sets ``run=<function(args) -> int>``. Exit codes as the rest of ``ehd``:
 0 done, 1 a solver failed, 2 bad input (an :class:`InputError`, one line),
 130 a map interrupted by Ctrl-C (finished points are kept: ``--resume``).
-
-``python -m ehdcollide.commands_sweep map ...`` runs them without the ``ehd``
-entry point.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
-import math
 import shlex
 import sys
 
+from .argtypes import number, positive_int, setting_or_text
 from .params import InputError
 
 #: Default calibration grid (ehd at ~0.2-2 s per point: about a minute on 2 cores).
 CALIBRATION_ST = "1,2,5,10,20,50,100"
 CALIBRATION_EPS = "1e-5:1e-1:5:log"
-
-
-def _number(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: '{text}'") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be finite, got '{text}'")
-    return value
-
-
-def _positive_int(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: '{text}'") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got '{text}'")
-    return value
-
-
-def _setting(text: str):
-    key, sep, value = text.partition("=")
-    if not sep or not key:
-        raise argparse.ArgumentTypeError(f"expected KEY=VALUE, got '{text}'")
-    try:
-        return key, int(value)
-    except ValueError:
-        pass
-    try:
-        return key, _number(value)
-    except argparse.ArgumentTypeError:
-        return key, value
 
 
 def _ck(text: str):
@@ -72,7 +34,7 @@ def _model_args(p, default="lat", what="model"):
     p.add_argument("--ck", type=_ck, help="LAT outer-deformation coefficient, 0 < ck <= 0.5, or 'auto' "
                                           "(the calibration against ehd; default 0.25)")
     p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper")
-    p.add_argument("--set", dest="settings", type=_setting, action="append", default=[], metavar="KEY=VALUE",
+    p.add_argument("--set", dest="settings", type=setting_or_text, action="append", default=[], metavar="KEY=VALUE",
                    help="a solver setting of the model (repeatable), e.g. --set n_grid=480")
 
 
@@ -132,7 +94,7 @@ def register_map(sub):
     p.add_argument("--out", required=True, metavar="FILE", help="output dataset (.nc, or .zarr)")
     p.add_argument("--exact", action="store_true",
                    help="lat: one lat.solve per point instead of the batch kernel (gives min film and escape)")
-    p.add_argument("--workers", type=_positive_int, help="local worker processes (default: all cores); 1 runs here")
+    p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores); 1 runs here")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on a dask.distributed scheduler (tcp://host:8786), or 'local' for a LocalCluster")
     p.add_argument("--resume", action="store_true", help="continue the sweep of OUT's journal; recompute nothing done")
@@ -214,12 +176,12 @@ def register_critical(sub):
                     "object per eps; the fit (the same in each) is under \"fit\".",
     )
     _model_args(p)
-    p.add_argument("--eps", required=True, nargs="+", type=_number, help="elasticity parameters")
-    p.add_argument("--tol", type=_number, default=TOL, help=f"relative tolerance in St (default {TOL:g})")
-    p.add_argument("--St-min", dest="St_min", type=_number, default=ST_MIN, help=f"search from (default {ST_MIN:g})")
-    p.add_argument("--St-max", dest="St_max", type=_number, default=ST_MAX, help=f"search up to (default {ST_MAX:g})")
+    p.add_argument("--eps", required=True, nargs="+", type=number, help="elasticity parameters")
+    p.add_argument("--tol", type=number, default=TOL, help=f"relative tolerance in St (default {TOL:g})")
+    p.add_argument("--St-min", dest="St_min", type=number, default=ST_MIN, help=f"search from (default {ST_MIN:g})")
+    p.add_argument("--St-max", dest="St_max", type=number, default=ST_MAX, help=f"search up to (default {ST_MAX:g})")
     p.add_argument("--no-escape", action="store_true", help="skip the escape search")
-    p.add_argument("--workers", type=_positive_int, help="processes, one eps each (default: all cores)")
+    p.add_argument("--workers", type=positive_int, help="processes, one eps each (default: all cores)")
     p.add_argument("--json", action="store_true", help="print a JSON list, one object per eps")
     p.set_defaults(run=run_critical_command, _name="critical", _parser=p)
     return p
@@ -270,13 +232,13 @@ def register_calibrate(sub):
     p.add_argument("--against", default="ehd", help="reference model (default ehd)")
     p.add_argument("--St", default=CALIBRATION_ST, metavar="SPEC", help=f"default {CALIBRATION_ST}")
     p.add_argument("--eps", default=CALIBRATION_EPS, metavar="SPEC", help=f"default {CALIBRATION_EPS}")
-    p.add_argument("--set", dest="settings", type=_setting, action="append", default=[], metavar="KEY=VALUE",
+    p.add_argument("--set", dest="settings", type=setting_or_text, action="append", default=[], metavar="KEY=VALUE",
                    help="a solver setting of the reference model (repeatable)")
     p.add_argument("--reference", metavar="FILE.nc",
                    help="keep the reference map here (resumed if it is the same sweep); default a temporary file")
     p.add_argument("--write", metavar="FILE.json", help="write the calibration (e.g. src/ehdcollide/data/ck_calibration.json)")
     p.add_argument("--no-loo", action="store_true", help="skip the leave-one-out errors (choose by the fit error)")
-    p.add_argument("--workers", type=_positive_int, help="local worker processes (default: all cores)")
+    p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler for the reference map")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")

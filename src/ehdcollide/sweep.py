@@ -181,8 +181,8 @@ def _check_options(model: str, options: dict) -> None:
 
     opts = dict(options)
     if opts.get("ck") == "auto":
-        if model not in ("lat", "profile"):
-            raise InputError(f"ck: only the lat and profile models take ck, not '{model}'")
+        if model != "lat":
+            raise InputError(f"ck: 'auto' is calibrated for the lat model, not '{model}'")
         opts["ck"] = 0.25
     check(model, _solver(model), opts)
     if "ck" in options and options["ck"] != "auto":
@@ -190,15 +190,6 @@ def _check_options(model: str, options: dict) -> None:
     for k, v in options.items():
         if not isinstance(v, (str, int, float)):
             raise InputError(f"{k}: option values must be numbers or strings, got {v!r}")
-
-
-def _resolve_ck(options: dict, St: float, eps: float) -> dict:
-    if options.get("ck") == "auto":
-        from .calibration import auto_ck
-
-        options = dict(options)
-        options["ck"] = auto_ck(St, eps)
-    return options
 
 
 # --------------------------------------------------------------------------
@@ -233,10 +224,9 @@ def solve_point(model: str, options: dict, St: float, eps: float) -> dict:
     t0 = time.perf_counter()
     rec = {"St": float(St), "eps": float(eps)}
     try:
-        opts = _resolve_ck(options, St, eps)
         with warnings.catch_warnings(record=True) as caught, _one_blas_thread():
             warnings.simplefilter("always")
-            c = collide(float(St), float(eps), model=model, **opts)
+            c = collide(float(St), float(eps), model=model, **options)  # resolves ck="auto" itself
         s = c.summary()
         notes = list(s["warnings"])
         for w in caught:
@@ -254,8 +244,8 @@ def solve_point(model: str, options: dict, St: float, eps: float) -> dict:
             status=str(s["status"]),
             warnings=notes,
         )
-        if "ck" in opts:
-            rec["ck"] = float(opts["ck"])
+        if "ck" in c.options:  # the value used (ck="auto" resolved)
+            rec["ck"] = float(c.options["ck"])
     except Exception as exc:  # recorded, the sweep goes on
         rec.update(failed=True, restitution=None, restitution_at_S0=None, rebound=None,
                    escaped=None, max_deformation=None, min_film=None,

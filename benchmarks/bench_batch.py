@@ -1,4 +1,4 @@
-"""Throughput and accuracy of ehdcollide.batch.collide_many.
+"""Throughput and accuracy of ehdcollide.dem.batch.collide_many.
 
 Cases: St in [0.5, 100] and eps in [1e-5, 0.1], log-uniform, fixed seed.
 Prints, all measured in this process on the same cases:
@@ -26,7 +26,7 @@ import numba
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ehdcollide.batch import RELAXED, RTOL, collide_many
+from ehdcollide.dem.batch import RELAXED, RTOL, collide_many
 from ehdcollide.models import lat
 
 

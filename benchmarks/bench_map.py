@@ -3,7 +3,7 @@
 Prints (measured, nothing asserted):
 
 * the 100 x 100 lat map (St 0.5..100, eps 1e-5..1e-1, log; batch kernel,
-  journal, NetCDF) through :func:`ehdcollide.sweep.run_map` in this process,
+  journal, NetCDF) through :func:`ehdcollide.studies.sweep.run_map` in this process,
   first call (numba cache load, xarray import) and again, and the same as a
   fresh command in a subprocess (``python -m ehdcollide.cli map``,
   Python start and imports included);
@@ -24,7 +24,7 @@ import time
 
 import numpy as np
 
-from ehdcollide.sweep import SweepSpec, default_workers, parse_grid, run_map
+from ehdcollide.studies.sweep import SweepSpec, default_workers, parse_grid, run_map
 
 
 def main(argv):

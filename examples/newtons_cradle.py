@@ -1,7 +1,7 @@
 """A Newton's cradle in oil: a row of steel spheres, the first one struck.
 
 Each neighbouring pair interacts through the LAT contact law
-(:class:`ehdcollide.contact.ContactLaw`); the spheres move with a simple DEM
+(:class:`ehdcollide.dem.contact.ContactLaw`); the spheres move with a simple DEM
 loop (symplectic Euler, fixed dt). The pulse passes down the row, losing
 energy to the film at each contact, until the impact is too slow to rebound
 (St below the critical Stokes number) and it dies out.
@@ -22,7 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ehdcollide.contact import ContactLaw  # noqa: E402
+from ehdcollide.dem.contact import ContactLaw  # noqa: E402
 
 N = 24  # spheres
 R = 5e-3  # m, radius

@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from ehdcollide.batch import collide_many, jacobian
+from ehdcollide.dem.batch import collide_many, jacobian
 from ehdcollide.models import lat
-from ehdcollide.trajectory import REBOUND_THRESHOLD
+from ehdcollide.core.result import REBOUND_THRESHOLD
 
 # corners and the middle of St in [0.5, 100], eps in [1e-5, 0.1], and the paper's case
 CASES = [(0.5, 1e-1), (100.0, 1e-5), (100.0, 1e-1), (5.0, 1e-2), (2.0, 1e-3), (20.0, 3e-4)]

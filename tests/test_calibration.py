@@ -7,9 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from ehdcollide.calibration import (CK_MAX, CK_MIN, auto_ck, calibrate, ck_argument,
+from ehdcollide.studies.calibration import (CK_MAX, CK_MIN, auto_ck, calibrate, ck_argument,
                                     lat_restitution, load_calibration, write_calibration)
-from ehdcollide.params import InputError
+from ehdcollide.io.params import InputError
 
 St = np.array([3.0, 5.0, 10.0, 30.0, 3.0, 5.0, 10.0, 30.0])
 eps = np.array([1e-4] * 4 + [1e-2] * 4)
@@ -129,7 +129,7 @@ def test_calibrate_command_tiny_grid(capsys, tmp_path):
 
 
 def test_map_with_ck_auto(tmp_path):
-    from ehdcollide.sweep import SweepSpec, run_map
+    from ehdcollide.studies.sweep import SweepSpec, run_map
 
     ds = run_map(SweepSpec("lat", [2.0, 20.0], [1e-4, 1e-2], {"ck": "auto"}), tmp_path / "a.nc",
                  progress="none").dataset

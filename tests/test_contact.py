@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from ehdcollide.batch import collide_many
-from ehdcollide.contact import LAT, OUT, RIGID, ContactLaw
-from ehdcollide.restitution_table import EPS_RANGE, ST_RANGE, STATED_ERROR, restitution
+from ehdcollide.dem.batch import collide_many
+from ehdcollide.dem.contact import LAT, OUT, RIGID, ContactLaw
+from ehdcollide.dem.table import EPS_RANGE, ST_RANGE, STATED_ERROR, restitution
 
 
 def glass_in_oil(**kw):

@@ -8,9 +8,9 @@ import pytest
 
 import ehdcollide
 from ehdcollide import REBOUND_THRESHOLD
-from ehdcollide.batch import collide_many
-from ehdcollide.critical import PAPER_A, PAPER_B, critical_many, critical_stokes, fit_critical, paper_St_c
-from ehdcollide.params import InputError
+from ehdcollide.dem.batch import collide_many
+from ehdcollide.studies.critical import PAPER_A, PAPER_B, critical_many, critical_stokes, fit_critical, paper_St_c
+from ehdcollide.io.params import InputError
 
 
 def e_batch(St, eps):

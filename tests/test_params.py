@@ -5,7 +5,7 @@ import math
 import pytest
 
 from ehdcollide import collide
-from ehdcollide.params import InputError, physical_case, quantity
+from ehdcollide.io.params import InputError, physical_case, quantity
 
 
 def test_sphere_sphere_by_hand():

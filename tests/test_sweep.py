@@ -11,10 +11,10 @@ import numpy as np
 import pytest
 
 import ehdcollide
-from ehdcollide import sweep
-from ehdcollide.batch import collide_many
-from ehdcollide.params import InputError
-from ehdcollide.sweep import SweepSpec, journal_path, open_map, parse_grid, read_journal, run_map
+from ehdcollide.studies import sweep
+from ehdcollide.dem.batch import collide_many
+from ehdcollide.io.params import InputError
+from ehdcollide.studies.sweep import SweepSpec, journal_path, open_map, parse_grid, read_journal, run_map
 
 VARS = ("restitution", "restitution_at_S0", "outcome", "escaped", "max_deformation", "min_film", "status")
 

@@ -1,14 +1,36 @@
-"""ehdcollide: elastohydrodynamic collisions of elastic spheres in a viscous fluid."""
+"""ehdcollide: elastohydrodynamic collisions of elastic spheres in a viscous fluid.
 
+The public names load lazily, so that ``import ehdcollide`` (and the ``ehd``
+command) does not pay for numba, scipy.integrate or xarray until they are used.
+"""
+
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
-
-from .api import collide
-from .batch import collide_many
-from .trajectory import REBOUND_THRESHOLD, Collision, Scales
 
 try:
     __version__ = version("ehdcollide")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0"
 
-__all__ = ["collide", "collide_many", "Collision", "Scales", "REBOUND_THRESHOLD", "__version__"]
+_LAZY = {
+    "collide": "ehdcollide.api",
+    "collide_many": "ehdcollide.dem.batch",
+    "Collision": "ehdcollide.core.result",
+    "Scales": "ehdcollide.core.result",
+    "REBOUND_THRESHOLD": "ehdcollide.core.result",
+    "InputError": "ehdcollide.core.errors",
+}
+
+__all__ = [*_LAZY, "__version__"]
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        value = getattr(import_module(_LAZY[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'ehdcollide' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(__all__)

@@ -6,21 +6,21 @@ import inspect
 import math
 import warnings
 
-from .params import InputError, PhysicalCase, physical_case, positive
-from .trajectory import Collision
+from ehdcollide.io.params import InputError, PhysicalCase, physical_case, positive
+from ehdcollide.core.result import Collision
 
 
 def _solver(model: str):
     if model == "rigid":
-        from .models.rigid import solve
+        from ehdcollide.models.rigid import solve
     elif model == "lat":
-        from .models.lat import solve
+        from ehdcollide.models.lat import solve
     elif model == "wells":
-        from .models.profile import solve_wells as solve
+        from ehdcollide.models.profile import solve_wells as solve
     elif model == "profile":
-        from .models.profile import solve
+        from ehdcollide.models.profile import solve
     elif model == "ehd":
-        from .models.ehd import solve
+        from ehdcollide.models.ehd import solve
     else:
         raise InputError(f"model: unknown '{model}' (known: {', '.join(MODELS)})")
     return solve
@@ -108,7 +108,7 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     if options.get("ck") == "auto":
         if model != "lat":
             raise InputError(f"ck: 'auto' is calibrated for the lat model, not '{model}'")
-        from .calibration import auto_ck
+        from ehdcollide.studies.calibration import auto_ck
 
         options["ck"] = auto_ck(St, eps)
     solve = _solver(model)

@@ -15,8 +15,8 @@ import math
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ..trajectory import Collision
-from . import rigid
+from ehdcollide.core.result import Collision
+from ehdcollide.models import rigid
 
 
 def stiffness(eps: float) -> float:

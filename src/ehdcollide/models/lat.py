@@ -36,9 +36,9 @@ from __future__ import annotations
 import math
 
 from numba import njit
-from ..trajectory import Collision
-from . import closure
-from .closure import initial_deformation, stiffness  # noqa: F401  (part of the model's API)
+from ehdcollide.core.result import Collision
+from ehdcollide.models import closure
+from ehdcollide.models.closure import initial_deformation, stiffness  # noqa: F401  (part of the model's API)
 
 DEFAULT_CK = 0.25
 

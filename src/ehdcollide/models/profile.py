@@ -42,8 +42,8 @@ from typing import Callable
 
 import numpy as np
 
-from ..trajectory import Collision
-from . import closure
+from ehdcollide.core.result import Collision
+from ehdcollide.models import closure
 
 C_HERTZ = 4.0 / (3.0 * math.pi)  # the Taylor coefficient of eqs. (8) and (17)
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.special import expi
 
-from ..trajectory import Collision
+from ehdcollide.core.result import Collision
 
 #: The history of a motion that only stops asymptotically ends when the speed
 #: has fallen to this fraction of ``v0``.

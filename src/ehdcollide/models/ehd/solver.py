@@ -40,7 +40,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ...trajectory import Collision
+from ehdcollide.core.result import Collision
 from .grid import hertz_radius, make_grid
 from .integrator import BDF2, StepFailure
 from .kernel import elastic_matrix

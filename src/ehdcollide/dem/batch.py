@@ -66,8 +66,8 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from .models.lat import DEFAULT_CK, rates
-from .trajectory import REBOUND_THRESHOLD
+from ehdcollide.models.lat import DEFAULT_CK, rates
+from ehdcollide.core.result import REBOUND_THRESHOLD
 
 #: A collision also ends when ``alpha`` has relaxed to this fraction of
 #: ``alpha0`` (the end of ``lat.solve``).

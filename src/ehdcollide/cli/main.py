@@ -13,12 +13,12 @@ import warnings
 
 import numpy as np
 
-from . import __version__
-from .api import MODELS, collide
-from .argtypes import number, setting
-from .calibration import ck_argument
-from .commands_sweep import register as register_sweeps
-from .params import FLUIDS, MATERIALS, InputError, physical_case
+from ehdcollide import __version__
+from ehdcollide.api import MODELS, collide
+from ehdcollide.cli.argtypes import number, setting
+from ehdcollide.studies.calibration import ck_argument
+from ehdcollide.cli.sweeps import register as register_sweeps
+from ehdcollide.io.params import FLUIDS, MATERIALS, InputError, physical_case
 
 
 class _Parser(argparse.ArgumentParser):
@@ -113,13 +113,13 @@ def _run_collide(args) -> int:
     if args.csv:
         _write_csv(result, args.csv)
     if args.plot:
-        from .plot import save_history_plot
+        from ehdcollide.io.plot import save_history_plot
 
         save_history_plot(result, args.plot)
     if args.profiles:
         result.profiles.save(args.profiles)
     if args.animate:
-        from .models.ehd.plots import animate
+        from ehdcollide.models.ehd.plots import animate
 
         animate(result, args.animate)
     if args.json:
@@ -197,7 +197,7 @@ def _add_figures(sub):
 
 
 def _run_figures(args) -> int:
-    from .figures import make_all
+    from ehdcollide.studies.figures import make_all
 
     resolution = "fine" if args.fine else "smoke" if args.smoke else "default"
     count = [0]

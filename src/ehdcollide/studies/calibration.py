@@ -31,8 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .params import InputError
-from .trajectory import REBOUND_THRESHOLD
+from ehdcollide.io.params import InputError
+from ehdcollide.core.result import REBOUND_THRESHOLD
 
 #: Where ``ck = "auto"`` reads its calibration.
 DATA_FILE = Path(__file__).parent / "data" / "ck_calibration.json"
@@ -121,7 +121,7 @@ def ck_argument(text: str):
 # --------------------------------------------------------------------------
 def lat_restitution(St, eps, ck) -> np.ndarray:
     """LAT restitution (batch kernel), broadcast over the arguments."""
-    from .batch import collide_many
+    from ehdcollide.dem.batch import collide_many
 
     St, eps, ck = np.broadcast_arrays(*(np.asarray(a, dtype=float) for a in (St, eps, ck)))
     return collide_many(St.copy(), eps.copy(), ck.copy()).restitution

@@ -27,8 +27,8 @@ import warnings
 
 import numpy as np
 
-from .params import InputError
-from .trajectory import REBOUND_THRESHOLD
+from ehdcollide.io.params import InputError
+from ehdcollide.core.result import REBOUND_THRESHOLD
 
 #: The paper's eq. (30): ``St_c = PAPER_A ln(1 / (PAPER_B eps))`` (fit to DSH).
 PAPER_A = 0.518
@@ -57,7 +57,7 @@ class Evaluator:
     """
 
     def __init__(self, model: str, options: dict | None = None):
-        from .sweep import SweepSpec
+        from ehdcollide.studies.sweep import SweepSpec
 
         self.model = model
         self.options = dict(options or {})
@@ -73,11 +73,11 @@ class Evaluator:
         if self.fast:
             key = ("batch", St, eps)
             if key not in self.cache:
-                from .batch import collide_many
+                from ehdcollide.dem.batch import collide_many
 
                 ck = self.options.get("ck", 0.25)
                 if ck == "auto":
-                    from .calibration import auto_ck
+                    from ehdcollide.studies.calibration import auto_ck
 
                     ck = auto_ck(St, eps)
                 r = collide_many([St], [eps], [float(ck)])
@@ -91,7 +91,7 @@ class Evaluator:
     def point(self, St: float, eps: float) -> dict:
         key = ("point", St, eps)
         if key not in self.cache:
-            from .sweep import solve_point
+            from ehdcollide.studies.sweep import solve_point
 
             rec = solve_point(self.model, self.options, St, eps)
             self.n_evaluations += 1
@@ -258,7 +258,7 @@ def critical_many(eps_list, model: str = "lat", options: dict | None = None, *, 
         import concurrent.futures as cf
         import multiprocessing as mp
 
-        from .sweep import _worker_init
+        from ehdcollide.studies.sweep import _worker_init
 
         with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
                                     initializer=_worker_init) as pool:

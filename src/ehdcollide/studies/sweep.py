@@ -47,9 +47,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import __version__
-from .params import InputError
-from .trajectory import REBOUND_THRESHOLD
+from ehdcollide import __version__
+from ehdcollide.io.params import InputError
+from ehdcollide.core.result import REBOUND_THRESHOLD
 
 #: Journal format identifier (first line of every journal).
 JOURNAL_FORMAT = "ehdcollide-map-journal"
@@ -133,7 +133,7 @@ class SweepSpec:
     eps_spec: str = ""
 
     def __post_init__(self):
-        from .api import MODELS
+        from ehdcollide.api import MODELS
 
         if self.model not in MODELS:
             raise InputError(f"model: unknown '{self.model}' (known: {', '.join(MODELS)})")
@@ -176,8 +176,8 @@ class SweepSpec:
 
 def _check_options(model: str, options: dict) -> None:
     """The checks of :func:`ehdcollide.collide`, once, before any point runs."""
-    from .api import _check_options as check
-    from .api import _solver
+    from ehdcollide.api import _check_options as check
+    from ehdcollide.api import _solver
 
     opts = dict(options)
     if opts.get("ck") == "auto":
@@ -219,7 +219,7 @@ def solve_point(model: str, options: dict, St: float, eps: float) -> dict:
     the reason in ``status``. Warnings (``RuntimeWarning`` of the ehd model)
     are captured into ``warnings``.
     """
-    from .api import collide
+    from ehdcollide.api import collide
 
     t0 = time.perf_counter()
     rec = {"St": float(St), "eps": float(eps)}
@@ -259,7 +259,7 @@ def solve_chunk(St, eps, ck, threads: int | None = None) -> list[dict]:
 
     ``threads``: numba threads for this call (default: as set).
     """
-    from .batch import collide_many
+    from ehdcollide.dem.batch import collide_many
 
     t0 = time.perf_counter()
     St, eps, ck = (np.array(a, dtype=float) for a in (St, eps, ck))
@@ -617,7 +617,7 @@ def _tasks(spec: SweepSpec, todo, solver):
             St = np.array([spec.St[i] for i, _ in idx])
             eps = np.array([spec.eps[j] for _, j in idx])
             if ck == "auto":
-                from .calibration import auto_ck
+                from ehdcollide.studies.calibration import auto_ck
 
                 cks = np.array([auto_ck(s, e) for s, e in zip(St, eps)])
             else:

@@ -13,8 +13,8 @@ import json
 import shlex
 import sys
 
-from .argtypes import number, positive_int, setting_or_text
-from .params import InputError
+from ehdcollide.cli.argtypes import number, positive_int, setting_or_text
+from ehdcollide.io.params import InputError
 
 #: Default calibration grid (ehd at ~0.2-2 s per point: about a minute on 2 cores).
 CALIBRATION_ST = "1,2,5,10,20,50,100"
@@ -22,13 +22,13 @@ CALIBRATION_EPS = "1e-5:1e-1:5:log"
 
 
 def _ck(text: str):
-    from .calibration import ck_argument
+    from ehdcollide.studies.calibration import ck_argument
 
     return ck_argument(text)
 
 
 def _model_args(p, default="lat", what="model"):
-    from .api import MODELS
+    from ehdcollide.api import MODELS
 
     p.add_argument("--model", default=default, help=f"{what}: one of {', '.join(MODELS)} (default {default})")
     p.add_argument("--ck", type=_ck, help="LAT outer-deformation coefficient, 0 < ck <= 0.5, or 'auto' "
@@ -39,7 +39,7 @@ def _model_args(p, default="lat", what="model"):
 
 
 def _options(args, model=None) -> dict:
-    from .api import MODELS
+    from ehdcollide.api import MODELS
 
     model = model or args.model
     if model not in MODELS:
@@ -108,7 +108,7 @@ def register_map(sub):
 
 
 def run_map_command(args) -> int:
-    from . import sweep
+    from ehdcollide.studies import sweep
 
     options = _options(args)
     if args.exact and args.model != "lat":
@@ -165,7 +165,7 @@ def run_map_command(args) -> int:
 # critical
 # --------------------------------------------------------------------------
 def register_critical(sub):
-    from .critical import ST_MAX, ST_MIN, TOL
+    from ehdcollide.studies.critical import ST_MAX, ST_MIN, TOL
 
     p = sub.add_parser(
         "critical", help="critical Stokes numbers of rebound and of escape",
@@ -188,8 +188,8 @@ def register_critical(sub):
 
 
 def run_critical_command(args) -> int:
-    from .critical import PAPER_A, PAPER_B, critical_many
-    from .sweep import default_workers
+    from ehdcollide.studies.critical import PAPER_A, PAPER_B, critical_many
+    from ehdcollide.studies.sweep import default_workers
 
     options = _options(args)
     workers = args.workers or default_workers()
@@ -251,8 +251,9 @@ def run_calibrate_command(args) -> int:
     import tempfile
     import time
 
-    from . import __version__, sweep
-    from .calibration import calibrate_dataset, write_calibration
+    from ehdcollide import __version__
+    from ehdcollide.studies import sweep
+    from ehdcollide.studies.calibration import calibrate_dataset, write_calibration
 
     if args.against == "lat":
         raise InputError("--against: calibrating lat against itself means nothing; use ehd (or wells, profile)")

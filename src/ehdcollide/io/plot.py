@@ -7,7 +7,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from .trajectory import Collision  # noqa: E402
+from ehdcollide.core.result import Collision  # noqa: E402
 
 #: One colour per model, used by every figure.
 MODEL_COLOURS = {"rigid": "0.35", "lat": "tab:blue", "ehd": "tab:red", "wells": "tab:green"}
@@ -28,7 +28,7 @@ def history_figure(c: Collision):
         fig = plt.figure(figsize=(13, 3.8), layout="constrained")
         top = fig
     else:
-        from .models.ehd.plots import plot_profiles
+        from ehdcollide.models.ehd.plots import plot_profiles
 
         fig = plt.figure(figsize=(13, 9.5), layout="constrained")
         top, bottom = fig.subfigures(2, 1, height_ratios=[1, 1.6])

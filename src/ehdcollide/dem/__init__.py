@@ -1,0 +1,1 @@
+"""The many-body side: collide_many, the pair contact law for DEM codes, restitution tables."""

@@ -1,0 +1,484 @@
+"""The LAT law as a normal pair interaction for DEM codes (SI units).
+
+A :class:`ContactLaw` is built from the two bodies (radii, masses or
+densities, elastic constants; a wall has infinite radius and mass), the
+fluid viscosity, a cut-off distance ``S_c`` and a minimum film ``delta``. It
+holds no per-pair data: that lives in a :class:`PairState` of arrays, and
+:meth:`ContactLaw.step` advances ``N`` pairs over one DEM step ``dt`` given
+their gaps and approach velocities and returns their normal forces.
+
+Phases of a pair (``PairState.phase``)
+--------------------------------------
+``OUT`` (``S > S_c``)
+    No force. The gap the DEM code passes is taken as ``S``.
+``LAT``
+    Entered when the pair comes within ``S_c`` approaching, with the
+    deformation ``alpha`` for which the Hertz force (eq. 10) equals the rigid
+    force (eq. 7) there: the paper's start, with ``S0 = S_c`` and ``v0`` the
+    approach speed at entry (kept as the pair's velocity scale). The
+    interaction is then the LAT model (eqs. 10, 21-27; the right-hand side is
+    :func:`ehdcollide.models.lat.rates`), force ``F_e = (4/3) E* R*^0.5
+    alpha^1.5 >= 0``.
+``RIGID``
+    Entered when the deformation has relaxed on the rebound (the end test of
+    :mod:`ehdcollide.batch`): eq. (7) with its suction, from the separation
+    ``S_sw = max(film, delta)`` left by the LAT phase, with a continuous onset::
+
+        F = 6 pi eta R*^2 v / S * (1 - S_sw / S)
+
+    A pair that approaches again (``v > 0``) goes back to ``LAT`` with the
+    ``alpha`` whose Hertz force equals this force; one that reaches ``S_c``
+    goes ``OUT``.
+
+Continuity
+----------
+The LAT force tends to zero as ``alpha`` relaxes while the rigid force of
+eq. (7) at that moment is ``v/S`` with ``v < 0``: a jump, and an unbounded one
+at large ``St``, where the LAT film closes together with the deformation (the
+singular end described in ``lat``/``closure``: ``S``, ``alpha`` and the film
+vanish together). The onset factor ``1 - S_sw/S`` makes the force start from
+zero at the switch and become eq. (7) once the film has opened well beyond
+``S_sw`` (within 1% at ``S = 100 S_sw``); ``delta`` (a roughness height, the
+smallest film the rigid phase starts from) bounds the suction. The force is
+therefore continuous in time at LAT -> RIGID and at RIGID -> LAT (equal by
+construction). At the cut-off itself the paper's start would jump from 0 to
+the rigid force ``6 pi eta R*^2 v / S_c``; the force on the bodies is instead
+``phi(S)`` times the model's force, a smoothstep from 0 at ``S_c`` to 1 at
+``(1 - ramp) S_c`` (``ramp`` 2 % by default; the film's own state, ``F_v =
+F_e``, is that of the model). That makes the force continuous at entry and at
+exit, and moves the restitution by less than 1e-3 ``v0`` (measured: +2.3e-4
+at ``St = 22``, +3e-5 at ``St = 4.4``). ``ramp = 0`` restores the jump.
+
+Time stepping
+-------------
+Inside a DEM step each pair is integrated as a two-body problem with the
+reduced mass ``m*`` and the velocity the DEM code passes at the start of the
+step (operator splitting: the other forces on the bodies are the DEM code's),
+with the RODAS Rosenbrock method of :mod:`ehdcollide.batch` and an adaptive
+sub-step that is kept between DEM steps. The force returned is the mean over
+the step, ``m* (v_start - v_end) / dt``: for an isolated pair a DEM code that
+updates ``v += -F dt / m*`` reproduces the integrated collision for any
+``dt``, and the force can never reverse the pair's relative motion within a
+step however stiff the film (the viscous time ``m* S / (6 pi eta R*^2)`` can
+be far below ``dt``). Positions: the state keeps its own ``S`` while in range
+(the film can be 1e-10 of ``S_c`` thick; a gap recomputed from the DEM
+positions could not resolve it), so the DEM code's gap is read only when the
+pair is out of range.
+
+Restitution table: :mod:`ehdcollide.restitution_table`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit, prange
+
+from ehdcollide.dem.batch import END_TOL, RELAXED, _tableau, jacobian
+from ehdcollide.models.lat import DEFAULT_CK, rates
+
+OUT, LAT, RIGID = 0, 1, 2
+
+#: Relative tolerance of the sub-steps.
+RTOL = 1e-6
+#: Default onset of the force: the outer 2 % of the cut-off (see ContactLaw).
+RAMP = 0.02
+#: Sub-steps allowed per pair and DEM step.
+MAX_SUBSTEPS = 10_000
+
+
+@njit(cache=True)
+def _ramp(S, w):
+    """``(phi, dphi/dS)``: the force's onset over the outer ``w`` of the range.
+
+    ``phi = 1`` for ``S <= 1 - w``, a smoothstep down to ``phi = 0`` at the
+    cut-off ``S = 1`` (``S`` in units of ``S_c``); ``w = 0`` turns it off.
+    """
+    if w <= 0.0 or S <= 1.0 - w:
+        return 1.0, 0.0
+    if S >= 1.0:
+        return 0.0, 0.0
+    u = (S - (1.0 - w)) / w
+    return 1.0 - u * u * (3.0 - 2.0 * u), -6.0 * u * (1.0 - u) / w
+
+
+@njit(cache=True)
+def _f(phase, x0, x1, x2, k, ck, St, ssw, w):
+    """Rates of ``(A, V, y)`` (LAT) or ``(ln S, V, -)`` (RIGID), dimensionless."""
+    if phase == LAT:
+        dA, dV, dy, _ = rates(x0, x1, x2, k, ck, St)
+        phi, _ = _ramp(math.exp(x2) - x0, w)
+        return dA, phi * dV, dy
+    iS = math.exp(-x0)
+    phi, _ = _ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - ssw * iS)  # eq. (7) with the onset factor
+    return -x1 * iS, -phi * F / St, 0.0
+
+
+@njit(cache=True)
+def _jac(phase, x0, x1, x2, k, ck, St, ssw, w, J):
+    if phase == LAT:
+        JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(x0, x1, x2, k, ck, St)
+        h = math.exp(x2)
+        phi, dphi = _ramp(h - x0, w)
+        dV = -k * max(x0, 0.0) ** 1.5 / St  # the unramped dV/dT of rates()
+        J[0, 0], J[0, 1], J[0, 2] = JAA, JAV, JAy
+        J[1, 0], J[1, 1], J[1, 2] = phi * JVA - dV * dphi, 0.0, dV * dphi * h  # S = h - A
+        J[2, 0], J[2, 1], J[2, 2] = JyA, JyV, Jyy
+        return
+    iS = math.exp(-x0)
+    phi, dphi = _ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - ssw * iS)
+    J[:, :] = 0.0
+    J[0, 0], J[0, 1] = x1 * iS, -iS
+    J[1, 0] = -(phi * x1 * (-iS + 2.0 * ssw * iS * iS) + F * dphi / iS) / St  # dS/dx0 = S
+    J[1, 1] = -phi * (iS - ssw * iS * iS) / St
+
+
+@njit(cache=True)
+def _lu3(M, piv):
+    """In-place LU factorisation with partial pivoting of a 3x3 matrix."""
+    for c in range(3):
+        p = c
+        for r in range(c + 1, 3):
+            if abs(M[r, c]) > abs(M[p, c]):
+                p = r
+        piv[c] = p
+        if p != c:
+            for j in range(3):
+                M[c, j], M[p, j] = M[p, j], M[c, j]
+        for r in range(c + 1, 3):
+            M[r, c] /= M[c, c]
+            for j in range(c + 1, 3):
+                M[r, j] -= M[r, c] * M[c, j]
+
+
+@njit(cache=True)
+def _solve3(M, piv, b):
+    for c in range(3):
+        p = piv[c]
+        if p != c:
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, 3):
+            b[r] -= M[r, c] * b[c]
+    for c in range(2, -1, -1):
+        for j in range(c + 1, 3):
+            b[c] -= M[c, j] * b[j]
+        b[c] /= M[c, c]
+
+
+@njit(cache=True)
+def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, Aref, rtol, a, c):
+    """Advance ``x`` (in place) over dimensionless time ``T`` in ``phase``.
+
+    Stops early when the deformation has relaxed (LAT; event 1) or the pair
+    has left the range ``S >= 1`` (RIGID; event 2). Returns
+    ``(time advanced, event, next sub-step, sub-steps)``.
+    """
+    J = np.empty((3, 3))
+    M = np.empty((3, 3))
+    piv = np.empty(3, dtype=np.int64)
+    K = np.empty((6, 3))
+    b = np.empty(3)
+    g = np.empty(3)
+    xn = np.empty(3)
+    f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
+    t = 0.0
+    n = 0
+    rejected = False
+    scale0 = Aref if phase == LAT else 0.0
+    while n < MAX_SUBSTEPS:
+        n += 1
+        last = hsub >= T - t
+        dt = T - t if last else hsub
+        _jac(phase, x[0], x[1], x[2], k, ck, St, ssw, w, J)
+        fac = 1.0 / (dt * 0.25)
+        for i in range(3):
+            for j in range(3):
+                M[i, j] = -J[i, j]
+            M[i, i] += fac
+        _lu3(M, piv)
+        for i in range(6):
+            for q in range(3):
+                g[q] = x[q]
+                b[q] = 0.0
+            for m in range(i):
+                for q in range(3):
+                    g[q] += a[i, m] * K[m, q]
+                    b[q] += c[i, m] * K[m, q]
+            if i == 0:
+                r0, r1, r2 = f0, f1, f2
+            else:
+                r0, r1, r2 = _f(phase, g[0], g[1], g[2], k, ck, St, ssw, w)
+            b[0] = r0 + b[0] / dt
+            b[1] = r1 + b[1] / dt
+            b[2] = r2 + b[2] / dt
+            _solve3(M, piv, b)
+            for q in range(3):
+                K[i, q] = b[q]
+        for q in range(3):
+            xn[q] = g[q] + K[5, q]
+        e0 = K[5, 0] / (rtol * (scale0 + max(abs(x[0]), abs(xn[0]))) + (rtol if phase == RIGID else 0.0))
+        e1 = K[5, 1] / (rtol * (1.0 + max(abs(x[1]), abs(xn[1]))))
+        e2 = K[5, 2] / (rtol * (1.0 + max(abs(x[2]), abs(xn[2]))))
+        err = math.sqrt((e0 * e0 + e1 * e1 + e2 * e2) / 3.0)
+        if not err <= 1.0:
+            hsub = dt * (0.25 if err != err else max(0.2, 0.9 / math.sqrt(math.sqrt(err))))
+            rejected = True
+            continue
+        x[0], x[1], x[2] = xn[0], xn[1], xn[2]
+        f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
+        t += dt
+        grow = min(5.0, 0.9 / math.sqrt(math.sqrt(max(err, 1e-10))))
+        if rejected:
+            grow = min(grow, 1.0)
+        rejected = False
+        if not last:  # keep the controller's step, not a shortened final one
+            hsub = dt * max(0.2, grow)
+        event = 0
+        if phase == LAT and f0 < 0.0:
+            A = max(x[0], 0.0)
+            if A <= RELAXED * Aref:
+                event = 1
+            elif x[1] < 0.0:
+                rest = k * A * A * math.sqrt(A) / (2.5 * St * -f0)
+                if rest < END_TOL:
+                    x[1] -= rest  # the velocity the remaining deformation gives
+                    event = 1
+        elif phase == RIGID and x[0] >= 0.0:
+            event = 2
+        if event or last:
+            return t, event, hsub, n
+    return t, -1, hsub, n
+
+
+@njit(cache=True)
+def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol):
+    """One pair over one DEM step (SI). Returns the new state and the mean force."""
+    a, c = _tableau()
+    x = np.empty(3)
+    V = v  # m/s, approach velocity
+    t_left = dt
+    subs = 0
+    if phase == OUT:
+        h, A = gap, 0.0
+        if gap > Sc:
+            if v <= 0.0 or gap - v * dt >= Sc:
+                return phase, h, A, v0, ssw, hsub, 0.0, 0
+            t_left -= (gap - Sc) / v
+            h = Sc
+        v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
+        hsub = 1e-3 * Sc / v0 * min(1.0, m * v0 / (6.0 * math.pi * eta * R * R))
+    t0 = Sc / v0
+    St = m * v0 / (6.0 * math.pi * eta * R * R)  # eq. (28)
+    eps = 4.0 * eta * v0 * R**1.5 / (math.pi * E * Sc**2.5)  # eq. (29)
+    k = 8.0 / (9.0 * math.pi**2 * eps)  # F_e = k alpha^1.5, dimensionless (eq. 10)
+    Aref = k ** (-2.0 / 3.0)
+    if phase == OUT:
+        if v > 0.0:
+            phase = LAT
+            A = Sc * ((V / v0) / (h / Sc) / k) ** (2.0 / 3.0)  # F_e(alpha) = eq. (7)
+            h = h + A
+        else:
+            phase, ssw = RIGID, h
+    for _ in range(8):  # phase changes within one DEM step
+        if t_left <= 0.0 or phase == OUT:
+            break
+        if phase == RIGID and V > 0.0:  # approaching again: LAT, same force
+            S = h
+            F = (V / v0) * (Sc / S) * (1.0 - ssw / S)
+            A = Sc * (max(F, 0.0) / k) ** (2.0 / 3.0)
+            h = S + A
+            phase = LAT
+        if phase == LAT:
+            x[0], x[1], x[2] = A / Sc, V / v0, math.log(h / Sc)
+        else:
+            x[0], x[1], x[2] = math.log(h / Sc), V / v0, 0.0
+        used, event, hs, n = _integrate(
+            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, Aref, rtol, a, c)
+        subs += n
+        hsub = hs * t0
+        t_left -= used * t0
+        V = x[1] * v0
+        if phase == LAT:
+            A, h = x[0] * Sc, math.exp(x[2]) * Sc
+            if h - A >= Sc and V < 0.0:  # left the range still deformed
+                h = h - A - V * t_left
+                phase, A = OUT, 0.0
+                t_left = 0.0
+            elif event == 1:
+                phase, A = RIGID, 0.0
+                h = max(h, delta)
+                ssw = h
+        else:
+            h = math.exp(x[0]) * Sc
+            if event == 2:
+                phase = OUT
+                h -= V * t_left  # free flight for the rest of the step
+                t_left = 0.0
+        if event < 0:
+            break
+    force = m * (v - V) / dt
+    return phase, h, A, v0, ssw, hsub, force, subs
+
+
+@njit(parallel=True, cache=True)
+def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol, force, subs):
+    for i in prange(phase.shape[0]):
+        (phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], force[i], subs[i]) = _pair_step(
+            phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], gap[i], v[i], dt,
+            R, m, E, eta, Sc, delta, ck, w, rtol)
+
+
+@dataclass
+class PairState:
+    """Per-pair state, arrays of length N (SI).
+
+    ``phase`` (OUT, LAT, RIGID), ``film`` the central film ``S + alpha`` (m;
+    kept instead of ``S``, which it determines to the film's own precision),
+    ``alpha`` the deformation (m), ``v0`` the approach speed at entry (m/s,
+    the pair's velocity scale), ``s_switch`` the separation the rigid phase
+    started from (m), ``substep`` the integrator's last sub-step (s).
+    """
+
+    phase: np.ndarray
+    film: np.ndarray
+    alpha: np.ndarray
+    v0: np.ndarray
+    s_switch: np.ndarray
+    substep: np.ndarray
+
+    @classmethod
+    def empty(cls, n, gap=np.inf):
+        gap = np.broadcast_to(np.asarray(gap, dtype=float), (n,)).copy()
+        return cls(np.zeros(n, dtype=np.int64), gap, np.zeros(n), np.ones(n), np.zeros(n), np.zeros(n))
+
+    @property
+    def S(self):
+        """Separation of the undeformed surfaces (m)."""
+        return self.film - self.alpha
+
+
+def _positive(name, x, allow_inf=False):
+    x = float(x)
+    if not (x > 0.0 and (allow_inf or math.isfinite(x))) or math.isnan(x):
+        raise ValueError(f"{name} must be {'> 0' if allow_inf else 'finite and > 0'}, got {x}")
+    return x
+
+
+class ContactLaw:
+    """Normal LAT contact between two bodies in a viscous fluid (SI units).
+
+    Parameters
+    ----------
+    R1, R2 : float
+        Radii (m); ``R2 = inf`` for a plane wall. ``1/R* = 1/R1 + 1/R2``.
+    E1, nu1, E2, nu2 : float
+        Young's moduli (Pa) and Poisson ratios; ``E2 = inf`` for a rigid
+        body. ``1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2`` (eq. 11).
+    eta : float
+        Viscosity (Pa s).
+    cutoff : float
+        ``S_c`` (m): no force beyond it; the LAT start happens there.
+    min_film : float
+        ``delta`` (m), roughness: the rigid phase starts from a film no
+        thinner than this (default ``1e-3 cutoff``).
+    m1, m2 : float, optional
+        Masses (kg); ``m2 = inf`` for a wall. ``1/m* = 1/m1 + 1/m2``.
+    rho1, rho2 : float, optional
+        Densities (kg/m^3), used for a mass not given (spheres).
+    ck : float
+        The LAT coefficient of eq. (18), default 0.25.
+    ramp : float
+        Fraction of the cut-off over which the force sets in (default
+        :data:`RAMP`): the force on the bodies is ``phi(S)`` times the model's,
+        a smoothstep from 0 at ``S_c`` to 1 at ``(1 - ramp) S_c``, so that it
+        is continuous at the cut-off. ``0`` gives the paper's start exactly
+        (a jump to the rigid force at ``S_c``).
+    """
+
+    def __init__(self, R1, R2, E1, nu1, E2, nu2, eta, cutoff, *, min_film=None,
+                 m1=None, m2=None, rho1=None, rho2=None, ck=DEFAULT_CK, ramp=RAMP, rtol=RTOL):
+        R1 = _positive("R1", R1)
+        R2 = _positive("R2", R2, allow_inf=True)
+        E1 = _positive("E1", E1)
+        E2 = _positive("E2", E2, allow_inf=True)
+        for name, nu in (("nu1", nu1), ("nu2", nu2)):
+            if not -1.0 < float(nu) < 0.5 + 1e-12:
+                raise ValueError(f"{name} must be in (-1, 0.5], got {nu}")
+        masses = []
+        for name, mi, rho, Ri in (("1", m1, rho1, R1), ("2", m2, rho2, R2)):
+            if mi is None:
+                if rho is None:
+                    raise ValueError(f"give m{name} or rho{name}")
+                mi = _positive(f"rho{name}", rho) * 4.0 / 3.0 * math.pi * Ri**3
+            masses.append(_positive(f"m{name}", mi, allow_inf=True))
+        self.eta = _positive("eta", eta)
+        self.cutoff = _positive("cutoff", cutoff)
+        self.min_film = _positive("min_film", 1e-3 * self.cutoff if min_film is None else min_film)
+        if self.min_film >= self.cutoff:
+            raise ValueError("min_film must be smaller than cutoff")
+        if not 0.0 < ck <= 0.5:
+            raise ValueError("ck must satisfy 0 < ck <= 0.5")
+        self.ck = float(ck)
+        if not (math.isfinite(ramp) and 0.0 <= ramp < 1.0):
+            raise ValueError(f"ramp must be in [0, 1), got {ramp}")
+        self.ramp = float(ramp)
+        self.rtol = float(rtol)
+        self.R = 1.0 / (1.0 / R1 + 1.0 / R2)
+        self.m = 1.0 / (1.0 / masses[0] + 1.0 / masses[1])
+        self.E = 1.0 / ((1.0 - nu1**2) / E1 + (1.0 - nu2**2) / E2)
+        if not math.isfinite(self.m):
+            raise ValueError("at least one body needs a finite mass")
+
+    # -- the collision's dimensionless numbers ------------------------------
+    def stokes(self, v):
+        """``St = m* v / (6 pi eta R*^2)`` (eq. 28) at impact speed ``v`` (m/s)."""
+        return self.m * np.asarray(v, dtype=float) / (6.0 * math.pi * self.eta * self.R**2)
+
+    def elasticity(self, v):
+        """``eps = 4 eta v R*^1.5 / (pi E* S_c^2.5)`` (eq. 29) with ``S0 = S_c``."""
+        return 4.0 * self.eta * np.asarray(v, dtype=float) * self.R**1.5 / (math.pi * self.E * self.cutoff**2.5)
+
+    def force_scale(self, v):
+        """``F0 = 6 pi eta v R*^2 / S_c`` (N), the rigid force at the cut-off."""
+        return 6.0 * math.pi * self.eta * np.asarray(v, dtype=float) * self.R**2 / self.cutoff
+
+    def restitution(self, v):
+        """Restitution at impact speed ``v`` from the table (interpolated)."""
+        from ehdcollide.dem.table import restitution
+
+        return restitution(self.stokes(v), self.elasticity(v), ck=self.ck)
+
+    # -- time stepping -------------------------------------------------------
+    def new_state(self, n, gap=np.inf) -> PairState:
+        """State of ``n`` pairs out of range (``gap``: initial gaps, m)."""
+        return PairState.empty(n, gap)
+
+    def step(self, state: PairState, gap, v, dt):
+        """Advance the pairs over ``dt`` (s); return the mean normal forces (N).
+
+        ``gap`` (m): surface gaps from the DEM positions at the start of the
+        step (read only for pairs out of range); ``v`` (m/s): approach
+        velocities ``-dS/dt`` at the start of the step. A positive force pushes
+        the bodies apart. Updates ``state`` in place.
+        """
+        n = state.phase.shape[0]
+        gap = np.ascontiguousarray(np.broadcast_to(np.asarray(gap, dtype=float), (n,)))
+        v = np.ascontiguousarray(np.broadcast_to(np.asarray(v, dtype=float), (n,)))
+        dt = float(dt)
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError("dt must be finite and > 0")
+        if not np.all(np.isfinite(v)):
+            raise ValueError("v must be finite")
+        if np.any(np.isnan(gap)):
+            raise ValueError("gap must not be NaN")
+        force = np.empty(n)
+        subs = np.empty(n, dtype=np.int64)
+        _step_kernel(state.phase, state.film, state.alpha, state.v0, state.s_switch, state.substep,
+                     gap, v, dt, self.R, self.m, self.E, self.eta, self.cutoff, self.min_film,
+                     self.ck, self.ramp, self.rtol, force, subs)
+        self.last_substeps = subs
+        return force

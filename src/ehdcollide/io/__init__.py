@@ -1,0 +1,1 @@
+"""Input and output: physical units and the material library (pint only here), plotting."""

@@ -1,0 +1,300 @@
+"""Physical inputs -> the dimensionless case ``(St, eps)``; units live here only.
+
+Reduced quantities (``docs/models.md``, the paper's eqs. 2, 3, 11)::
+
+    1/R* = 1/R1 + 1/R2        1/m* = 1/m1 + 1/m2        1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2
+
+with a wall as ``R2, m2 -> inf`` (and ``E2 -> inf`` when rigid). Then
+(eqs. 28, 29)::
+
+    St  = m* v0 / (6 pi eta R*^2)
+    eps = 4 eta v0 R*^(3/2) / (pi E* S0^(5/2))
+
+Quantities are given as plain floats (SI) or as strings/pint quantities with
+units ("1 mm", "0.05 m/s"); everything is converted to SI floats here.
+
+Material and fluid values are typical room-temperature (20 C) values; each
+entry names where it comes from. Real batches vary by several per cent (glass
+and steel) to tens of per cent (polymers, rubber): pass your own values when
+they matter.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+from ehdcollide.core.errors import InputError
+from ehdcollide.core.result import Scales
+
+
+@dataclass(frozen=True)
+class Material:
+    """An isotropic elastic solid (SI units)."""
+
+    name: str
+    E: float  #: Young's modulus, Pa
+    nu: float  #: Poisson ratio
+    density: float  #: kg/m^3
+    source: str = "user"
+
+
+@dataclass(frozen=True)
+class Fluid:
+    """A Newtonian, isoviscous fluid (SI units)."""
+
+    name: str
+    viscosity: float  #: dynamic viscosity, Pa s
+    source: str = "user"
+
+
+_KL = "Kaye & Laby, Tables of Physical and Chemical Constants (NPL), sec. 2.2.2"
+_POLY = "Mark (ed.), Physical Properties of Polymers Handbook, 2nd ed., Springer 2007"
+
+MATERIALS = {
+    m.name: m
+    for m in [
+        Material("glass", 63e9, 0.23, 2500.0, f"soda-lime glass; {_KL}"),
+        Material("steel", 210e9, 0.29, 7830.0, f"AISI 52100 bearing steel; {_KL}"),
+        Material("stainless", 193e9, 0.29, 8000.0, f"AISI 316 stainless steel; {_KL}"),
+        Material("aluminium", 70e9, 0.33, 2700.0, f"{_KL}"),
+        Material("tungsten-carbide", 600e9, 0.22, 15600.0, f"WC-6% Co; {_KL}"),
+        Material("pmma", 3.0e9, 0.37, 1190.0, f"poly(methyl methacrylate); {_POLY}"),
+        Material("nylon", 2.8e9, 0.39, 1140.0, f"nylon 6,6; {_POLY}"),
+        Material("polystyrene", 3.3e9, 0.34, 1050.0, f"{_POLY}"),
+        Material("delrin", 3.1e9, 0.35, 1420.0, f"polyoxymethylene; {_POLY}"),
+        Material("rubber", 5e6, 0.49, 1100.0, f"filled natural rubber, small strain; {_POLY}"),
+    ]
+}
+
+_FLUID_SRC = "Dow DOWSIL 200 fluid data sheet (nominal kinematic viscosity at 25 C times density)"
+FLUIDS = {
+    f.name: f
+    for f in [
+        Fluid("water", 1.0016e-3, "IAPWS 2008 formulation of the viscosity of ordinary water, 20 C"),
+        Fluid("glycerol", 1.412, "Segur & Oberstar, Ind. Eng. Chem. 43 (1951) 2117, 100 % glycerol at 20 C"),
+        Fluid("silicone-oil-10cSt", 9.35e-3, _FLUID_SRC),
+        Fluid("silicone-oil-100cSt", 96.5e-3, _FLUID_SRC),
+        Fluid("silicone-oil-1000cSt", 0.971, _FLUID_SRC),
+        Fluid("air", 1.81e-5, "Kadoya, Matsunaga & Nagashima, J. Phys. Chem. Ref. Data 14 (1985) 947, 20 C"),
+    ]
+}
+
+
+@lru_cache(maxsize=1)
+def _ureg():
+    import pint
+
+    return pint.UnitRegistry()
+
+
+def quantity(value, unit: str, name: str) -> float:
+    """``value`` (float, numeric string, "1 mm" or a pint quantity) in ``unit``, as a float.
+
+    A bare number is taken to be in SI units already.
+    """
+    if isinstance(value, str):
+        text = value.strip()
+        try:
+            value = float(text)
+        except ValueError:
+            import pint
+
+            try:
+                value = _ureg().Quantity(text)
+            except (pint.PintError, ValueError, AttributeError, TypeError, SyntaxError):
+                raise InputError(f"{name}: cannot read '{text}' as a quantity in {unit}") from None
+    if hasattr(value, "to") and hasattr(value, "magnitude"):
+        import pint
+
+        try:
+            # 15 digits: drop the last-bit noise of the unit conversion (10 um -> 1e-05 m)
+            value = float(f"{float(value.to(unit).magnitude):.15g}")
+        except pint.DimensionalityError:
+            raise InputError(f"{name}: '{value}' is not in units of {unit}") from None
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{name}: expected a number with units of {unit}, got {value!r}") from None
+
+
+def positive(value: float, name: str) -> float:
+    """``value`` if it is a finite positive number, else an :class:`InputError`."""
+    if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a finite positive number, got {value!r}")
+    return float(value)
+
+
+def _lookup(table: dict, name, what: str):
+    found = {k.lower(): v for k, v in table.items()}.get(str(name).strip().lower())
+    if found is None:
+        raise InputError(f"{what}: unknown '{name}' (known: {', '.join(table)})")
+    return found
+
+
+def material(name_or_material) -> Material:
+    """Look up a material by name (case-insensitive) or pass a :class:`Material` through."""
+    if isinstance(name_or_material, Material):
+        m = name_or_material
+    else:
+        m = _lookup(MATERIALS, name_or_material, "material")
+    positive(m.E, "E")
+    positive(m.density, "density")
+    if not (math.isfinite(m.nu) and -1.0 < m.nu < 0.5):
+        raise InputError(f"nu (Poisson ratio) must lie in (-1, 0.5), got {m.nu!r}")
+    return m
+
+
+def fluid(name_or_fluid) -> Fluid:
+    """Look up a fluid by name (case-insensitive) or pass a :class:`Fluid` through."""
+    if isinstance(name_or_fluid, Fluid):
+        f = name_or_fluid
+    else:
+        f = _lookup(FLUIDS, name_or_fluid, "fluid")
+    positive(f.viscosity, "viscosity")
+    return f
+
+
+@dataclass(frozen=True)
+class Sphere:
+    """An elastic sphere: radius (m) and material."""
+
+    radius: float
+    material: Material
+
+    @property
+    def mass(self) -> float:
+        return 4.0 / 3.0 * math.pi * self.radius**3 * self.material.density
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A plane wall; ``material=None`` is a rigid wall."""
+
+    material: Material | None = None
+
+
+@dataclass(frozen=True)
+class PhysicalCase:
+    """Two bodies approaching in a fluid; gives ``St``, ``eps`` and the SI scales."""
+
+    body1: Sphere
+    body2: Sphere | Wall
+    fluid: Fluid
+    velocity: float  #: impact (approach) velocity v0, m/s
+    gap: float  #: initial gap S0 between the undeformed surfaces, m
+
+    @property
+    def R(self) -> float:
+        """Reduced radius ``R*`` (m)."""
+        if isinstance(self.body2, Wall):
+            return self.body1.radius
+        return 1.0 / (1.0 / self.body1.radius + 1.0 / self.body2.radius)
+
+    @property
+    def m(self) -> float:
+        """Reduced mass ``m*`` (kg)."""
+        if isinstance(self.body2, Wall):
+            return self.body1.mass
+        return 1.0 / (1.0 / self.body1.mass + 1.0 / self.body2.mass)
+
+    @property
+    def E(self) -> float:
+        """Contact modulus ``E*`` (Pa), eq. (11)."""
+        compliance = (1.0 - self.body1.material.nu**2) / self.body1.material.E
+        other = self.body2.material
+        if other is not None:
+            compliance += (1.0 - other.nu**2) / other.E
+        return 1.0 / compliance
+
+    @property
+    def St(self) -> float:
+        """Stokes number, eq. (28)."""
+        return self.m * self.velocity / (6.0 * math.pi * self.fluid.viscosity * self.R**2)
+
+    @property
+    def eps(self) -> float:
+        """Elasticity parameter, eq. (29)."""
+        eta, v0, R, S0 = self.fluid.viscosity, self.velocity, self.R, self.gap
+        return 4.0 * eta * v0 * R**1.5 / (math.pi * self.E * S0**2.5)
+
+    @property
+    def scales(self) -> Scales:
+        return Scales(S0=self.gap, v0=self.velocity, R=self.R, m=self.m, E=self.E,
+                      eta=self.fluid.viscosity)
+
+    def describe(self) -> dict:
+        """Inputs and reduced quantities as a JSON-ready dict (SI)."""
+        b2 = self.body2
+        return {
+            "material1": self.body1.material.name,
+            "radius1_m": self.body1.radius,
+            "body2": "wall" if isinstance(b2, Wall) else "sphere",
+            "material2": None if b2.material is None else b2.material.name,
+            "radius2_m": None if isinstance(b2, Wall) else b2.radius,
+            "fluid": self.fluid.name,
+            "viscosity_Pa_s": self.fluid.viscosity,
+            "velocity_m_s": self.velocity,
+            "gap_m": self.gap,
+            "R_star_m": self.R,
+            "m_star_kg": self.m,
+            "E_star_Pa": self.E,
+        }
+
+
+def _with_overrides(mat: Material, E=None, nu=None, density=None) -> Material:
+    if E is None and nu is None and density is None:
+        return mat
+    return Material(
+        name=f"{mat.name} (modified)" if mat.name != "user" else "user",
+        E=mat.E if E is None else quantity(E, "Pa", "E"),
+        nu=mat.nu if nu is None else float(nu),
+        density=mat.density if density is None else quantity(density, "kg/m^3", "density"),
+        source="user",
+    )
+
+
+def physical_case(*, radius, velocity, gap, fluid_name="water", viscosity=None,
+                  material_name=None, E=None, nu=None, density=None,
+                  radius2=None, material2=None, wall=False) -> PhysicalCase:
+    """Build a :class:`PhysicalCase` from names and quantities, validating each.
+
+    Parameters
+    ----------
+    radius, velocity, gap
+        Sphere radius, impact velocity and initial gap (floats in SI, or strings
+        with units such as "1 mm", "0.05 m/s", "10 um").
+    fluid_name, viscosity
+        A fluid from :data:`FLUIDS`, or an explicit viscosity (Pa s or units).
+    material_name, E, nu, density
+        A material from :data:`MATERIALS`, with optional overrides; with no
+        name, ``E``, ``nu`` and ``density`` must all be given.
+    radius2, material2
+        The second sphere (defaults: same radius, same material).
+    wall
+        If true the second body is a plane wall, rigid unless ``material2``.
+    """
+    R1 = positive(quantity(radius, "m", "radius"), "radius")
+    v0 = positive(quantity(velocity, "m/s", "velocity"), "velocity")
+    S0 = positive(quantity(gap, "m", "gap"), "gap")
+    if material_name is None:
+        if E is None or nu is None or density is None:
+            raise InputError("material: give a material name or all of E, nu and density")
+        mat1 = Material("user", 1.0, 0.0, 1.0)
+        mat1 = _with_overrides(mat1, E, nu, density)
+    else:
+        mat1 = _with_overrides(material(material_name), E, nu, density)
+    mat1 = material(mat1)
+    if viscosity is not None:
+        fl = fluid(Fluid("user", positive(quantity(viscosity, "Pa*s", "viscosity"), "viscosity")))
+    else:
+        fl = fluid(fluid_name)
+    if wall:
+        if radius2 is not None:
+            raise InputError("radius2: a wall has no radius")
+        body2 = Wall(None if material2 is None else material(material2))
+    else:
+        R2 = R1 if radius2 is None else positive(quantity(radius2, "m", "radius2"), "radius2")
+        body2 = Sphere(R2, mat1 if material2 is None else material(material2))
+    return PhysicalCase(Sphere(R1, mat1), body2, fl, v0, S0)

@@ -1,0 +1,1 @@
+"""Integrators that any model can use: the compiled RODAS core."""

@@ -57,15 +57,21 @@ def test_stick():
 
 
 def test_underresolved_case_warns():
-    with pytest.warns(RuntimeWarning, match="under-resolved|outside the uniform"):
-        c = solve(100.0, 0.01, n_grid=40)
-    assert c.status != "ok"
+    # The caveat travels in the result, not through the process-wide warnings module.
+    c = solve(100.0, 0.01, n_grid=40)
+    assert c.status == "warning" and c.restitution is not None
+    assert any("under-resolved" in w or "outside the uniform" in w for w in c.warnings)
 
 
-def test_time_limit_warns():
-    with pytest.warns(RuntimeWarning, match="time limit"):
-        c = solve(5.0, 0.01, T_max=1.0)
-    assert "time limit" in c.status
+def test_time_limit_fails():
+    c = solve(5.0, 0.01, T_max=1.0)
+    assert c.status == "failed" and "time limit" in c.failure and "max_steps" in c.failure
+    assert c.restitution is None and c.rebound is None and c.summary()["restitution"] is None
+
+
+def test_step_limit_fails_without_a_stick():
+    c = solve(5.0, 0.01, max_steps=10)
+    assert c.status == "failed" and c.restitution is None and c.rebound is None
 
 
 def test_profiles_and_saving(rebound, tmp_path):

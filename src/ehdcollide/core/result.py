@@ -7,6 +7,12 @@ the approach velocity (``dS/dt = -v``), so a separating motion has ``v < 0``.
 
 When the collision was set up from physical inputs, :attr:`Collision.scales`
 holds the SI scales and :meth:`Collision.summary_si` converts the summary.
+
+Outcome (``core/outcome.py``): :attr:`Collision.status` is ``"ok"``,
+``"warning"`` (the caveats are in :attr:`Collision.warnings`) or ``"failed"``
+(:attr:`Collision.failure` says why). A failed collision has no result: its
+restitution, rebound flag and every other summary output are ``None``; its
+histories, when present, are the part computed before the failure.
 """
 
 from __future__ import annotations
@@ -14,6 +20,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 import numpy as np
+
+from ehdcollide.core.outcome import FAILED, OK, WARNING
 
 #: A collision counts as a rebound when the largest separating velocity exceeds
 #: this fraction of the impact velocity. Below it the separating motion is an
@@ -62,12 +70,15 @@ class Collision:
     restitution_at_S0
         Separating velocity over ``v0`` once the spheres are back at ``S0``;
         ``None`` when suction holds them before ``S0``.
-    status
-        ``"ok"`` or a sentence saying why the history ended early.
     warnings
-        Sentences on outputs that are less certain than usual (an output
-        that is bounded rather than resolved, a case outside the model's
-        resolved range). Empty when there is nothing to say.
+        Caveats the user must see (an output that is bounded rather than
+        resolved, a case outside the model's checked range, e > 1). Empty when
+        there is nothing to say.
+    failure
+        Why there is no result (the solver failed or did not reach an
+        outcome); ``None`` for a result.
+    status
+        ``"failed"`` with a failure, else ``"warning"`` with warnings, else ``"ok"``.
     extra
         Model-specific histories (e.g. ``min_film_radius``).
     """
@@ -83,8 +94,8 @@ class Collision:
     alpha: np.ndarray
     film: np.ndarray
     restitution_at_S0: float | None
-    status: str = "ok"
     warnings: list = field(default_factory=list)
+    failure: str | None = None
     min_film: np.ndarray | None = None
     extra: dict = field(default_factory=dict)
     profiles: object | None = None
@@ -93,37 +104,66 @@ class Collision:
     def __post_init__(self):
         if self.min_film is None:
             self.min_film = self.film
+        if self.failure is not None:
+            self.restitution_at_S0 = None
 
-    # -- summary ---------------------------------------------------------
+    @classmethod
+    def failed(cls, model: str, St: float, eps: float, options: dict, reason: str) -> Collision:
+        """A collision with no result and no history: ``reason`` says why."""
+        empty = np.zeros(0)
+        return cls(model=model, St=St, eps=eps, options=dict(options), t=empty, S=empty, v=empty,
+                   force=empty, alpha=empty, film=empty, restitution_at_S0=None, failure=reason)
+
+    # -- outcome ---------------------------------------------------------
     @property
-    def restitution(self) -> float:
+    def status(self) -> str:
+        """``"ok"``, ``"warning"`` or ``"failed"`` (see :mod:`ehdcollide.core.outcome`)."""
+        if self.failure is not None:
+            return FAILED
+        return WARNING if self.warnings else OK
+
+    @property
+    def ok(self) -> bool:
+        """Whether there is a result (``status`` is not ``"failed"``)."""
+        return self.failure is None
+
+    def warn(self, text: str) -> None:
+        """Add a caveat (once)."""
+        if text not in self.warnings:
+            self.warnings.append(text)
+
+    # -- summary (None when failed) --------------------------------------
+    @property
+    def restitution(self) -> float | None:
         """Largest separating velocity over ``v0`` (the paper's definition)."""
+        if not self.ok:
+            return None
         return float(max(0.0, -np.min(self.v)))
 
     @property
-    def rebound(self) -> bool:
+    def rebound(self) -> bool | None:
         """Whether the restitution exceeds :data:`REBOUND_THRESHOLD`."""
-        return self.restitution > REBOUND_THRESHOLD
+        return None if not self.ok else self.restitution > REBOUND_THRESHOLD
 
     @property
-    def escaped(self) -> bool:
+    def escaped(self) -> bool | None:
         """Whether the spheres get back to the initial separation ``S0``."""
-        return self.restitution_at_S0 is not None
+        return None if not self.ok else self.restitution_at_S0 is not None
 
     @property
-    def max_deformation(self) -> float:
+    def max_deformation(self) -> float | None:
         """Largest centre-line deformation ``alpha`` (units of ``S0``)."""
-        return float(np.max(self.alpha))
+        return None if not self.ok else float(np.max(self.alpha))
 
     @property
-    def min_gap(self) -> float:
+    def min_gap(self) -> float | None:
         """Smallest film thickness anywhere, at any time (units of ``S0``)."""
-        return float(np.min(self.min_film))
+        return None if not self.ok else float(np.min(self.min_film))
 
     @property
-    def t_closest_approach(self) -> float:
+    def t_closest_approach(self) -> float | None:
         """Time at which ``S`` is smallest."""
-        return float(self.t[np.argmin(self.S)])
+        return None if not self.ok else float(self.t[np.argmin(self.S)])
 
     @property
     def t_rebound(self) -> float | None:
@@ -147,8 +187,9 @@ class Collision:
             t_rebound=self.t_rebound,
             status=self.status,
             warnings=list(self.warnings),
+            failure=self.failure,
         )
-        if "min_film_radius" in self.extra:
+        if self.ok and "min_film_radius" in self.extra:
             out["min_gap_radius"] = float(
                 self.extra["min_film_radius"][np.argmin(self.min_film)]
             )
@@ -160,15 +201,18 @@ class Collision:
             raise ValueError("this collision was not set up from physical inputs")
         sc = self.scales
         s = self.summary()
-        vsep = lambda e: None if e is None else e * sc.v0  # noqa: E731
+
+        def scaled(value, unit):
+            return None if value is None else value * unit
+
         out = {
-            "separating_velocity_m_s": vsep(s["restitution"]),
-            "separating_velocity_at_S0_m_s": vsep(s["restitution_at_S0"]),
-            "max_deformation_m": s["max_deformation"] * sc.S0,
-            "min_gap_m": s["min_gap"] * sc.S0,
-            "t_closest_approach_s": s["t_closest_approach"] * sc.t0,
-            "t_rebound_s": None if s["t_rebound"] is None else s["t_rebound"] * sc.t0,
-            "max_force_N": float(np.max(self.force)) * sc.F0,
+            "separating_velocity_m_s": scaled(s["restitution"], sc.v0),
+            "separating_velocity_at_S0_m_s": scaled(s["restitution_at_S0"], sc.v0),
+            "max_deformation_m": scaled(s["max_deformation"], sc.S0),
+            "min_gap_m": scaled(s["min_gap"], sc.S0),
+            "t_closest_approach_s": scaled(s["t_closest_approach"], sc.t0),
+            "t_rebound_s": scaled(s["t_rebound"], sc.t0),
+            "max_force_N": scaled(float(np.max(self.force)) if self.ok else None, sc.F0),
         }
         if "min_gap_radius" in s:
             out["min_gap_radius_m"] = s["min_gap_radius"] * np.sqrt(sc.R * sc.S0)
@@ -190,3 +234,28 @@ class Collision:
                      self.force * sc.F0, self.alpha * sc.S0, self.film * sc.S0]
             names += ["t [s]", "S [m]", "v [m/s]", "force [N]", "alpha [m]", "film [m]"]
         return names, np.column_stack(cols)
+
+    def to_xarray(self):
+        """The histories as an :class:`xarray.Dataset` over ``t``, units in attributes.
+
+        Dimensionless variables always; SI twins (suffix ``_si``) when
+        :attr:`scales` is set. The summary (JSON-ready) is in ``attrs``.
+        """
+        import json
+
+        import xarray as xr
+
+        dims = ("t",)
+        units = {"S": "S0", "v": "v0", "force": "F0", "alpha": "S0", "film": "S0", "min_film": "S0"}
+        data = {name: (dims, np.asarray(getattr(self, name)), {"units": u}) for name, u in units.items()}
+        coords = {"t": ("t", np.asarray(self.t), {"units": "S0/v0"})}
+        if self.scales is not None:
+            sc = self.scales
+            si = {"S": (sc.S0, "m"), "v": (sc.v0, "m/s"), "force": (sc.F0, "N"), "alpha": (sc.S0, "m"),
+                  "film": (sc.S0, "m"), "min_film": (sc.S0, "m")}
+            for name, (scale, unit) in si.items():
+                data[f"{name}_si"] = (dims, np.asarray(getattr(self, name)) * scale, {"units": unit})
+            coords["t_si"] = ("t", np.asarray(self.t) * sc.t0, {"units": "s"})
+        attrs = {"model": self.model, "St": self.St, "eps": self.eps, "status": self.status,
+                 "summary": json.dumps(self.summary(), allow_nan=False, default=str)}
+        return xr.Dataset(data, coords=coords, attrs=attrs)

@@ -47,6 +47,7 @@ class Fluid:
     name: str
     viscosity: float  #: dynamic viscosity, Pa s
     source: str = "user"
+    density: float | None = None  #: kg/m^3 (for the Reynolds numbers; None: unknown)
 
 
 _KL = "Kaye & Laby, Tables of Physical and Chemical Constants (NPL), sec. 2.2.2"
@@ -68,16 +69,20 @@ MATERIALS = {
     ]
 }
 
-_FLUID_SRC = "Dow DOWSIL 200 fluid data sheet (nominal kinematic viscosity at 25 C times density)"
+_FLUID_SRC = ("Dow DOWSIL 200 fluid data sheet (density at 25 C; viscosity = nominal kinematic "
+              "viscosity times density)")
 FLUIDS = {
     f.name: f
     for f in [
-        Fluid("water", 1.0016e-3, "IAPWS 2008 formulation of the viscosity of ordinary water, 20 C"),
-        Fluid("glycerol", 1.412, "Segur & Oberstar, Ind. Eng. Chem. 43 (1951) 2117, 100 % glycerol at 20 C"),
-        Fluid("silicone-oil-10cSt", 9.35e-3, _FLUID_SRC),
-        Fluid("silicone-oil-100cSt", 96.5e-3, _FLUID_SRC),
-        Fluid("silicone-oil-1000cSt", 0.971, _FLUID_SRC),
-        Fluid("air", 1.81e-5, "Kadoya, Matsunaga & Nagashima, J. Phys. Chem. Ref. Data 14 (1985) 947, 20 C"),
+        Fluid("water", 1.0016e-3, "IAPWS 2008 formulation of the viscosity of ordinary water, 20 C; "
+              "density 998.2 kg/m^3, IAPWS-95", 998.2),
+        Fluid("glycerol", 1.412, "Segur & Oberstar, Ind. Eng. Chem. 43 (1951) 2117, 100 % glycerol at 20 C "
+              "(viscosity and density)", 1261.0),
+        Fluid("silicone-oil-10cSt", 9.35e-3, _FLUID_SRC, 935.0),
+        Fluid("silicone-oil-100cSt", 96.5e-3, _FLUID_SRC, 965.0),
+        Fluid("silicone-oil-1000cSt", 0.971, _FLUID_SRC, 971.0),
+        Fluid("air", 1.81e-5, "Kadoya, Matsunaga & Nagashima, J. Phys. Chem. Ref. Data 14 (1985) 947, 20 C; "
+              "density 1.204 kg/m^3 (ideal gas, 101.325 kPa)", 1.204),
     ]
 }
 
@@ -133,6 +138,26 @@ def _lookup(table: dict, name, what: str):
     return found
 
 
+#: Young's moduli accepted (Pa): soft gels to diamond. Below, a modulus given in
+#: Pa where GPa was meant is the likely cause.
+E_RANGE = (1e3, 1.2e12)
+#: Densities accepted (kg/m^3): aerogels to osmium.
+DENSITY_RANGE = (1.0, 2.3e4)
+#: A start gap above this fraction of R* is refused: the lubrication force of
+#: eq. (7) needs S0 << R*.
+GAP_REFUSED = 0.5
+#: ... and above this fraction it is flagged.
+GAP_WARNED = 0.1
+#: Largest deformation, as a fraction of R*, for small-strain Hertz contact
+#: (eq. 10; the contact radius is then sqrt(0.03) = 17 % of R*).
+STRAIN_WARNED = 0.03
+#: Films thinner than this (m) are below molecular scale.
+MOLECULAR_FILM = 1e-9
+#: Film Reynolds number rho v0 S0 / eta above which fluid inertia in the gap
+#: is not negligible (lubrication theory, eq. 4, neglects it).
+REYNOLDS_WARNED = 1.0
+
+
 def material(name_or_material) -> Material:
     """Look up a material by name (case-insensitive) or pass a :class:`Material` through."""
     if isinstance(name_or_material, Material):
@@ -141,6 +166,13 @@ def material(name_or_material) -> Material:
         m = _lookup(MATERIALS, name_or_material, "material")
     positive(m.E, "E")
     positive(m.density, "density")
+    if not E_RANGE[0] <= m.E <= E_RANGE[1]:
+        hint = f"; did you mean {m.E:g} GPa? give units, e.g. --E {m.E:g}GPa" if m.E < E_RANGE[0] else ""
+        raise InputError(f"E = {m.E:g} Pa is outside the moduli of solids "
+                         f"({E_RANGE[0]:g} Pa to {E_RANGE[1]:g} Pa){hint}")
+    if not DENSITY_RANGE[0] <= m.density <= DENSITY_RANGE[1]:
+        raise InputError(f"density = {m.density:g} kg/m^3 is outside the densities of solids "
+                         f"({DENSITY_RANGE[0]:g} to {DENSITY_RANGE[1]:g} kg/m^3); give units, e.g. 2.5g/cm^3")
     if not (math.isfinite(m.nu) and -1.0 < m.nu < 0.5):
         raise InputError(f"nu (Poisson ratio) must lie in (-1, 0.5), got {m.nu!r}")
     return m
@@ -220,6 +252,32 @@ class PhysicalCase:
         return 4.0 * eta * v0 * R**1.5 / (math.pi * self.E * S0**2.5)
 
     @property
+    def reynolds_film(self) -> float | None:
+        """``rho_f v0 S0 / eta``: fluid inertia against viscosity in the gap at the start."""
+        rho = self.fluid.density
+        return None if rho is None else rho * self.velocity * self.gap / self.fluid.viscosity
+
+    @property
+    def reynolds_particle(self) -> float | None:
+        """``rho_f v0 R* / eta``, the particle Reynolds number."""
+        rho = self.fluid.density
+        return None if rho is None else rho * self.velocity * self.R / self.fluid.viscosity
+
+    def input_warnings(self) -> list[str]:
+        """Caveats on the inputs themselves (the refusals are raised by :func:`physical_case`)."""
+        out = []
+        if self.gap > GAP_WARNED * self.R:
+            out.append(f"the start gap S0 = {self.gap:.3g} m is {self.gap / self.R:.2g} R*: the lubrication "
+                       "force of eq. (7) needs S0 << R*, and the drag beyond it is not modelled")
+        Re = self.reynolds_film
+        if Re is not None and Re > REYNOLDS_WARNED:
+            out.append(f"film Reynolds number rho v0 S0 / eta = {Re:.3g} > {REYNOLDS_WARNED:g}: fluid inertia in "
+                       "the gap is not negligible, lubrication theory does not hold at the start")
+        if self.fluid.density is None:
+            out.append("the fluid density is unknown: the Reynolds number was not checked")
+        return out
+
+    @property
     def scales(self) -> Scales:
         return Scales(S0=self.gap, v0=self.velocity, R=self.R, m=self.m, E=self.E,
                       eta=self.fluid.viscosity)
@@ -240,6 +298,9 @@ class PhysicalCase:
             "R_star_m": self.R,
             "m_star_kg": self.m,
             "E_star_Pa": self.E,
+            "fluid_density_kg_m3": self.fluid.density,
+            "reynolds_film": self.reynolds_film,
+            "reynolds_particle": self.reynolds_particle,
         }
 
 
@@ -297,4 +358,24 @@ def physical_case(*, radius, velocity, gap, fluid_name="water", viscosity=None,
     else:
         R2 = R1 if radius2 is None else positive(quantity(radius2, "m", "radius2"), "radius2")
         body2 = Sphere(R2, mat1 if material2 is None else material(material2))
-    return PhysicalCase(Sphere(R1, mat1), body2, fl, v0, S0)
+    case = PhysicalCase(Sphere(R1, mat1), body2, fl, v0, S0)
+    if S0 > GAP_REFUSED * case.R:
+        raise InputError(f"gap: S0 = {S0:.3g} m is {S0 / case.R:.2g} times the reduced radius R* = {case.R:.3g} m; "
+                         "the lubrication model needs S0 << R* (bare numbers are metres: e.g. --gap 20um)")
+    return case
+
+
+def check_result(case: PhysicalCase, result) -> None:
+    """Add to ``result.warnings`` what the physical inputs and outputs say about its validity."""
+    for text in case.input_warnings():
+        result.warn(text)
+    if not result.ok:
+        return
+    alpha = result.max_deformation * case.gap
+    if alpha > STRAIN_WARNED * case.R:
+        result.warn(f"the deformation reaches {alpha:.3g} m = {alpha / case.R:.2g} R*: beyond small strain "
+                    f"(> {STRAIN_WARNED:g} R*), Hertz contact (eq. 10) does not hold")
+    film = result.min_gap * case.gap
+    if film < MOLECULAR_FILM:
+        result.warn(f"the film thins to {film:.2g} m, below molecular scale ({MOLECULAR_FILM:g} m): continuum "
+                    "lubrication fails there, and surface roughness, not modelled here, decides the contact")

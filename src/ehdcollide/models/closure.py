@@ -16,27 +16,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ehdcollide.core.result import Collision
+from ehdcollide.core.scaling import RELAXED, initial_deformation, stiffness
 from ehdcollide.models import rigid
-
-
-def stiffness(eps: float) -> float:
-    """``k`` in the dimensionless Hertz force ``F_e = k alpha^(3/2)`` (eq. 10)."""
-    return 8.0 / (9.0 * math.pi**2 * eps)
-
-
-def initial_deformation(eps: float) -> float:
-    """``alpha0`` with ``F_e(alpha0) = 1``, the rigid force at ``S0`` (eq. 7)."""
-    return stiffness(eps) ** (-2.0 / 3.0)
-
-
-#: The integration ends when ``alpha`` has relaxed to this fraction of
-#: ``alpha0``. The velocity still to be gained is below
-#: ``k alpha^(5/2) / (St |v|)``, about 1e-20 alpha0/St; going
-#: on to ``alpha = 0`` exactly would run into a singular point when the
-#: undeformed surfaces still overlap (``S < 0``): there ``h``, ``alpha`` and
-#: ``S`` vanish together and ``d ln h/dt ~ v/alpha`` diverges.
-RELAXED = 1e-8
-
 
 #: Warn when the elastic energy of the start exceeds this fraction of St/2.
 START_ENERGY_WARNING = 0.1
@@ -95,17 +76,22 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
         order = np.argsort(t, kind="stable")
         t, u = t[order], u[:, order]
     A, V, y, D = u
-    status = "ok"
+    failure = None
     if sol.status == 1:  # deformation relaxed: the history ends on the event
         pass
     elif sol.status < 0 and V[-1] < 0 and _velocity_left(A[-1], V[-1], k, St) < 1e-12:
         # The step size collapsed on the singular approach to alpha = 0 (see
-        # RELAXED) after the rebound velocity had converged: accept the state.
+        # RELAXED) after the rebound velocity had converged; what is left to
+        # gain is below 1e-12 v0: accept the state.
         pass
     elif sol.status < 0:
-        raise RuntimeError(f"{model} integration failed for St={St}, eps={eps}: {sol.message}")
+        failure = (f"the {model} integration failed at t = {t[-1]:.4g} S0/v0 ({sol.message}); "
+                   "try a looser rtol")
     else:
-        status = f"the deformation had not relaxed by t = {t_max:g} S0/v0"
+        failure = f"the deformation had not relaxed by t = {t_max:g} S0/v0"
+    if failure is not None or not np.all(np.isfinite(u)):
+        return Collision.failed(model, St, eps, options,
+                                failure or f"the {model} integration produced a non-finite state")
     h = np.exp(y)
     S = h - A
     F = k * np.maximum(A, 0.0) ** 1.5
@@ -118,7 +104,7 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
             "of the impact kinetic energy as elastic energy; with eps this large against St "
             "the outcome reflects that start (the restitution can even exceed 1)"
         )
-    if status == "ok" and S[-1] <= 0.0:
+    if S[-1] <= 0.0:
         # Singular end (see RELAXED): the film closes with the deformation.
         warnings.append(
             f"the film closes as the deformation relaxes (S + alpha = {h[-1]:.1e} S0 "
@@ -126,7 +112,7 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
             "and the rigid suction from a closed film holds the spheres, so there is "
             "no restitution_at_S0 (it would depend on a roughness cut-off)"
         )
-    elif status == "ok" and V[-1] < 0.0:
+    elif V[-1] < 0.0:
         # The rigid phase (eq. 7, with suction) starts from the film left.
         S[-1] = h[-1]
         v_at_1 = rigid.velocity(1.0, St, S[-1], V[-1])
@@ -147,9 +133,13 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
             h = np.concatenate([h, Sr[1:]])
             We = np.concatenate([We, np.zeros(n)])
             D = np.concatenate([D, Dr[1:]])
-    return Collision(
+    result = Collision(
         model=model, St=St, eps=eps, options=options,
         t=t, S=S, v=V, force=F, alpha=A, film=h,
-        restitution_at_S0=restitution_at_S0, status=status, warnings=warnings,
+        restitution_at_S0=restitution_at_S0, warnings=warnings,
         extra={"dissipated": D, "elastic_energy": We},
     )
+    if result.restitution > 1.0:
+        result.warn(f"restitution {result.restitution:.3g} > 1: the elastic energy of the paper's start, "
+                    "not a physical rebound")
+    return result

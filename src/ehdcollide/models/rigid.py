@@ -59,5 +59,4 @@ def solve(St: float, eps: float) -> Collision:
         model="rigid", St=St, eps=eps, options={},
         t=T, S=S, v=V, force=F, alpha=np.zeros_like(S), film=S,
         restitution_at_S0=None,
-        status="stick: the spheres approach S = exp(-St) and never rebound",
     )

@@ -29,13 +29,15 @@ separating velocity stays below ``REBOUND_THRESHOLD`` and which ends at rest
 or with ``V >= 0`` again (the spheres have come to rest). Runs that reach
 ``T_max``/``max_steps``, lose Newton convergence, close the film, or fail the
 a-posteriori checks (energy balance, grid resolution, contact inside the fine
-grid) say so in ``Collision.status`` and issue a ``warnings.warn``.
+grid) say so: a run with no outcome (time or step limit, Newton failure, a
+closed film) is ``failed`` (``Collision.failure``); a result whose a-posteriori
+checks fail carries the reason in ``Collision.warnings`` (``status``
+``"warning"``).
 """
 
 from __future__ import annotations
 
 import math
-import warnings
 from functools import lru_cache
 
 import numpy as np
@@ -208,17 +210,18 @@ def _run(sys, integ, opt, y):
     while True:
         if integ.n_steps >= opt["max_steps"] or integ.t >= opt["T_max"]:
             status = (f"time limit reached (T={integ.t:.4g}, {integ.n_steps} steps) "
-                      f"in phase '{phase}' before an outcome")
+                      f"in phase '{phase}' before an outcome; raise --set max_steps=... or T_max=...")
             break
         try:
             t, y, H = integ.step()
         except StepFailure as exc:
-            status = f"solver failure: {exc}"
+            status = f"solver failure: {exc}; try a finer grid (--set n_grid=...) or a tighter rtol"
             break
         rec.add(t, y, H)
         X, V = y[n], y[n + 1]
         if not np.all(H > 0):
-            status = f"film closed (H <= 0) at T={t:.4g}: out of the resolved range"
+            status = (f"film closed (H <= 0) at T={t:.4g}: out of the resolved range; "
+                      "try a finer grid (--set n_grid=...)")
             break
         if phase == "approach":
             if V < 0:
@@ -258,9 +261,7 @@ def _finish(sys, integ, opt, St, eps, out, status, e_at_S0):
                      "nodes (under-resolved)")
     if notes:  # resolution notes: say how to resolve them
         notes[-1] += f"; rerun with a finer grid, e.g. n_grid={2 * opt['n_grid']} (ehd --set n_grid=...)"
-    if status != "ok" or notes:
-        status = "; ".join(([status] if status != "ok" else []) + notes)
-        warnings.warn(f"ehd St={St:g} eps={eps:g}: {status}", RuntimeWarning, stacklevel=2)
+    failure = None if status == "ok" else status
 
     options = {k: v for k, v in opt.items()}
     extra = {
@@ -280,7 +281,7 @@ def _finish(sys, integ, opt, St, eps, out, status, e_at_S0):
     return Collision(
         model="ehd", St=St, eps=eps, options=options, t=out["t"], S=out["X"], v=out["V"],
         force=out["F"], alpha=out["alpha"], film=out["H0"], restitution_at_S0=e_at_S0,
-        status=status, min_film=out["Hmin"], extra=extra, profiles=prof,
+        warnings=notes, failure=failure, min_film=out["Hmin"], extra=extra, profiles=prof,
     )
 
 

@@ -1,0 +1,159 @@
+"""The models by name: their options (types and ranges), checked range and solver.
+
+``collide``, the command line, the sweeps and the docs read this one table. A
+model's module is imported only when it is solved, so reading the registry
+costs nothing. To add a model: write ``models/NAME.py`` with a ``solve(St, eps,
+**options) -> Collision`` and add one :class:`Model` entry below.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from importlib import import_module
+
+from ehdcollide.core.errors import InputError
+
+
+@dataclass(frozen=True)
+class Option:
+    """One model option: its type, its range and its default."""
+
+    name: str
+    kind: type  #: float, int, bool or str
+    default: object
+    lo: float | None = None  #: lower bound (exclusive unless ``lo_closed``)
+    hi: float | None = None  #: upper bound (inclusive)
+    choices: tuple = ()  #: allowed values of a str option
+    lo_closed: bool = False
+    optional: bool = False  #: ``None`` allowed (a default computed by the model)
+    help: str = ""
+
+    def check(self, value):
+        """``value`` converted to :attr:`kind`, or an :class:`InputError` naming the option."""
+        if value is None and self.optional:
+            return None
+        if self.kind is bool:
+            if isinstance(value, bool) or value in (0, 1):
+                return bool(value)
+            raise InputError(f"{self.name} must be true or false (0 or 1), got {value!r}")
+        if self.kind is str:
+            if not isinstance(value, str) or (self.choices and value not in self.choices):
+                raise InputError(f"{self.name}: unknown {value!r} (known: {', '.join(self.choices)})")
+            return value
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+            raise InputError(f"{self.name} must be a finite number, got {value!r}")
+        if self.kind is int:
+            if int(value) != value:
+                raise InputError(f"{self.name} must be an integer, got {value!r}")
+            value = int(value)
+        else:
+            value = float(value)
+        below = self.lo is not None and (value < self.lo if self.lo_closed else value <= self.lo)
+        above = self.hi is not None and value > self.hi
+        if below or above:
+            raise InputError(f"{self.name} must lie in {self.range_text()}, got {value!r}")
+        return value
+
+    def range_text(self) -> str:
+        lo = "-inf" if self.lo is None else f"{self.lo:g}"
+        hi = "inf" if self.hi is None else f"{self.hi:g}"
+        return f"{'[' if self.lo_closed else '('}{lo}, {hi}{']' if self.hi is not None else ')'}"
+
+
+@dataclass(frozen=True)
+class Model:
+    """A model: its name, what it is, its options and where its solver lives."""
+
+    name: str
+    summary: str
+    solver: str  #: "module:function"
+    options: tuple = ()
+    #: (St range, eps range) over which the model's results were checked (docs/models.md).
+    checked: tuple = ((0.0, math.inf), (0.0, math.inf))
+    takes_ck: bool = False
+    extra_settings: bool = False  #: takes solver settings beyond ``options`` (checked by the model)
+    option_map: dict = field(default_factory=dict)
+
+    @property
+    def solve(self):
+        module, func = self.solver.split(":")
+        return getattr(import_module(module), func)
+
+    def option(self, name: str) -> Option | None:
+        return next((o for o in self.options if o.name == name), None)
+
+    def check_options(self, options: dict) -> dict:
+        """The options converted and range-checked; unknown names are an :class:`InputError`."""
+        out = {}
+        for key, value in options.items():
+            opt = self.option(key)
+            if opt is None:
+                names = ", ".join(o.name for o in self.options)
+                hint = f" (options of '{self.name}': {names})" if names else f" ('{self.name}' takes none)"
+                raise InputError(f"{key}: not an option of model '{self.name}'{hint}")
+            out[key] = opt.check(value)
+        return out
+
+    def outside_checked(self, St: float, eps: float) -> str | None:
+        """A sentence when ``(St, eps)`` lies outside :attr:`checked`, else ``None``."""
+        (s0, s1), (e0, e1) = self.checked
+        if s0 <= St <= s1 and e0 <= eps <= e1:
+            return None
+        return (f"(St, eps) = ({St:.3g}, {eps:.3g}) lies outside the range where the {self.name} model "
+                f"was checked (St in [{s0:g}, {s1:g}], eps in [{e0:g}, {e1:g}])")
+
+
+_CK = Option("ck", float, 0.25, lo=0.0, hi=0.5, help="LAT outer-deformation coefficient, eq. (18)")
+
+
+def _rtol(default):
+    return Option("rtol", float, default, lo=0.0, hi=1e-2, help="relative tolerance of the integration")
+
+
+def _ehd_options():
+    return (
+        Option("n_grid", int, 320, lo=8, lo_closed=True, hi=20000, help="cells of the radial grid"),
+        _rtol(1e-5),
+        Option("rho_max", float, 20.0, lo=1.0, hi=1e4, help="truncation radius, units sqrt(R* S0)"),
+        Option("fine_factor", float, 1.3, lo=0.0, hi=100.0, help="uniform region [0, fine_factor A_H]"),
+        Option("fine_fraction", float, 0.7, lo=0.0, hi=0.99, help="share of the cells in the uniform region"),
+        Option("rho_f_min", float, 0.6, lo=0.0, hi=100.0, help="smallest uniform region"),
+        Option("v_rest", float, 1e-4, lo=0.0, hi=0.1, help="|V| below which the spheres are at rest"),
+        Option("T_max", float, None, lo=0.0, optional=True, help="time limit (default 60 + 2 St)"),
+        Option("max_steps", int, 20000, lo=1, lo_closed=True, help="step limit"),
+        Option("save_profiles", bool, True, help="keep the film and pressure profiles"),
+    )
+
+
+MODELS = {
+    m.name: m
+    for m in (
+        Model("rigid", "rigid-sphere lubrication, eq. (7), closed form", "ehdcollide.models.rigid:solve"),
+        Model("lat", "the closed form of Lian, Adams & Thornton, eqs. (10) and (27)",
+              "ehdcollide.models.lat:solve", (_CK, _rtol(1e-10)),
+              checked=((0.05, 1e4), (1e-9, 10.0)), takes_ck=True),
+        Model("wells", "Wells (1993) profile, eq. (8), with the Reynolds equation (4)",
+              "ehdcollide.models.profile:solve_wells", (_rtol(1e-9),),
+              checked=((0.05, 1e4), (1e-9, 10.0))),
+        Model("profile", "a prescribed profile (hertz, taylor, lat-exact, lat-paper) with eq. (4)",
+              "ehdcollide.models.profile:solve",
+              (Option("shape", str, "hertz", choices=("hertz", "taylor", "lat-exact", "lat-paper")),
+               _CK, _rtol(1e-9)),
+              checked=((0.05, 1e4), (1e-9, 10.0)), takes_ck=True),
+        Model("ehd", "the full elastohydrodynamic solution, Davis, Serayssol & Hinch (1986)",
+              "ehdcollide.models.ehd:solve", _ehd_options(),
+              checked=((0.5, 100.0), (1e-5, 0.1))),
+    )
+}
+
+#: Model names, in the order of the docs.
+NAMES = tuple(MODELS)
+
+
+def get(name: str) -> Model:
+    """The :class:`Model` called ``name``, or an :class:`InputError` listing the known ones."""
+    try:
+        return MODELS[name]
+    except (KeyError, TypeError):
+        raise InputError(f"model: unknown '{name}' (known: {', '.join(NAMES)})") from None

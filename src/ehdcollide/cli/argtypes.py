@@ -44,10 +44,20 @@ def setting(text: str):
         return key, number(value)
 
 
+_BOOLS = {"true": True, "yes": True, "on": True, "false": False, "no": False, "off": False}
+
+
 def setting_or_text(text: str):
-    """``KEY=VALUE``: an int, a float, or else the text itself."""
+    """``KEY=VALUE``: an int, a float, true/false (yes/no, on/off), or else the
+    text itself. The model's registry entry checks the key and the value."""
     key, value = _split(text)
+    if value.strip().lower() in _BOOLS:
+        return key, _BOOLS[value.strip().lower()]
     try:
-        return setting(text)
-    except argparse.ArgumentTypeError:
+        return key, int(value)
+    except ValueError:
+        pass
+    try:
+        return key, float(value)
+    except ValueError:
         return key, value

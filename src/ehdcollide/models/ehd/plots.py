@@ -1,19 +1,21 @@
-"""Film and pressure figures of an EHD collision (matplotlib, Agg backend)."""
+"""Film and pressure figures of an EHD collision.
+
+Drawn on :class:`matplotlib.figure.Figure` objects without pyplot (see
+:mod:`ehdcollide.io.plot`): the backend of a running session is left alone,
+and importing this module does not import matplotlib.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["plot_profiles", "animate"]
+from ehdcollide.io.plot import FORMATS, check_format, new_figure
 
+__all__ = ["plot_profiles", "animate", "FORMATS", "ANIMATION_FORMATS"]
 
-def _mpl():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+#: The file extensions :func:`animate` writes (``PillowWriter``). :func:`plot_profiles`
+#: writes :data:`ehdcollide.io.plot.FORMATS`.
+ANIMATION_FORMATS = (".gif",)
 
 
 def _profiles(collision):
@@ -35,10 +37,12 @@ def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
     rebound (cf. the paper's figure 3), with the undeformed gap ``X + rho^2/2``
     dashed. ``path_or_fig``: a file path (saved), a ``Figure`` (drawn into) or
     ``None``; a ``SubFigure`` works too. Returns the figure."""
-    plt = _mpl()
     p = _profiles(collision)
-    if path_or_fig is None or isinstance(path_or_fig, (str, bytes)) or hasattr(path_or_fig, "__fspath__"):
-        fig = plt.figure(figsize=(7, 6))
+    to_file = isinstance(path_or_fig, (str, bytes)) or hasattr(path_or_fig, "__fspath__")
+    if to_file:
+        check_format(path_or_fig, FORMATS)
+    if path_or_fig is None or to_file:
+        fig = new_figure(figsize=(7, 6))
     else:
         fig = path_or_fig
     fig.clear()
@@ -70,16 +74,17 @@ def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
 def animate(collision, path_gif, fps: int = 15, max_frames: int = 80,
             rho_max: float | None = None):
     """GIF of film and pressure through the collision (FuncAnimation + PillowWriter)."""
-    plt = _mpl()
     from matplotlib.animation import FuncAnimation, PillowWriter
 
+    check_format(path_gif, ANIMATION_FORMATS)
     p = _profiles(collision)
     if rho_max is None:
         rho_max = min(p.rho[-1], 2.5 * max(1.0, float(np.sqrt(max(collision.max_deformation, 0)))))
     m = p.rho <= rho_max
     # frames evenly spaced in time
     ks = np.unique(np.searchsorted(p.t, np.linspace(p.t[0], p.t[-1], max_frames)).clip(0, p.t.size - 1))
-    fig, (ax1, ax2) = plt.subplots(2, 1, sharex=True, figsize=(6, 5))
+    fig = new_figure(figsize=(6, 5))
+    ax1, ax2 = fig.subplots(2, 1, sharex=True)
     (lh,) = ax1.plot([], [], "C0")
     (lu,) = ax1.plot([], [], "C0--", lw=0.8)
     (lp,) = ax2.plot([], [], "C3")
@@ -103,5 +108,4 @@ def animate(collision, path_gif, fps: int = 15, max_frames: int = 80,
 
     anim = FuncAnimation(fig, draw, frames=list(ks), blit=False)
     anim.save(path_gif, writer=PillowWriter(fps=fps))
-    plt.close(fig)
     return path_gif

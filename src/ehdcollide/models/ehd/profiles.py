@@ -7,7 +7,11 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Profiles"]
+__all__ = ["Profiles", "FORMATS"]
+
+#: The file extensions :meth:`Profiles.save` writes (the command checks
+#: ``--profiles`` against them before it computes).
+FORMATS = (".nc", ".nc4", ".netcdf", ".npz")
 
 _UNITS = {
     "rho": ("radial coordinate r/sqrt(R* S0)", "sqrt(R* S0)"),
@@ -41,7 +45,7 @@ class Profiles:
             units = {k: v[1] for k, v in _UNITS.items()}
             np.savez(path, rho=self.rho, t=self.t, H=self.H, Pi=self.Pi,
                      units=np.array(str(units)), attrs=np.array(str(self.attrs)))
-        elif ext in (".nc", ".nc4", ".netcdf"):
+        elif ext in FORMATS:
             import xarray as xr
 
             ds = xr.Dataset(
@@ -61,5 +65,6 @@ class Profiles:
             ds.attrs["engine"] = engine
             ds.to_netcdf(path, engine=engine)
         else:
-            raise ValueError(f"path: unknown extension {ext!r} (use .nc or .npz)")
+            raise ValueError(f"path: cannot write {ext or 'no extension'!r} (formats: "
+                             f"{', '.join(f[1:] for f in FORMATS)})")
         return path

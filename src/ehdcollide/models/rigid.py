@@ -17,6 +17,8 @@ separating motion (``V1 < 0``) is slowed by suction (``F < 0``) and stops at
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from scipy.special import expi
 
@@ -25,6 +27,8 @@ from ehdcollide.core.result import Collision
 #: The history of a motion that only stops asymptotically ends when the speed
 #: has fallen to this fraction of ``v0``.
 REST_SPEED = 1e-6
+#: The smallest gap (units of ``S0``) a history holds.
+SMALLEST_GAP = 1e-300
 
 
 def velocity(S, St, S1=1.0, V1=1.0):
@@ -44,19 +48,44 @@ def segment(St, S1, V1, T1, V_end, n=400):
     w = np.concatenate([w[:-1], [0.0]])
     V = V_end + np.sign(V1 - V_end) * w
     S = S1 * np.exp(St * (V - V1))
-    T = T1 + St * S1 * np.exp(-St * V1) * (expi(St * V1) - expi(St * V))
+    # exp(-St V1) [Ei(St V1) - Ei(St V)] through g(x) = exp(-x) Ei(x), which
+    # stays finite where Ei overflows (St V > 709)
+    a = St * V1
+    T = T1 + St * S1 * (_scaled_ei(a) - np.exp(St * V - a) * _scaled_ei(St * V))
     return T, S, V, V / S
+
+
+def _scaled_ei(x):
+    """``exp(-x) Ei(x)``; for ``x > 50`` its asymptotic series (error below 1e-16 there)."""
+    x = np.asarray(x, dtype=float)
+    big = x > 50.0
+    small = np.where(big, 0.0, x)
+    out = np.exp(-small) * expi(small)
+    xb = np.where(big, x, 100.0)
+    series = np.zeros_like(xb)
+    term = 1.0 / xb
+    for n in range(1, 40):  # sum_n (n-1)! / x^n, truncated before its terms grow
+        series += term
+        term = term * n / xb
+    return np.where(big, series, out)
 
 
 def solve(St: float, eps: float) -> Collision:
     """The rigid-sphere collision from ``S = 1, V = 1`` (eq. 7).
 
     ``eps`` plays no part; it is kept so that every model takes the same case.
-    The history ends when ``V = REST_SPEED``, at ``S = exp(-St (1 - REST_SPEED))``.
+    The history ends when ``V = REST_SPEED``, at ``S = exp(-St (1 - REST_SPEED))``,
+    or, for ``St`` above about 690, where ``S`` reaches :data:`SMALLEST_GAP`
+    (below it the gap is not representable), still approaching: a warning says so.
     """
-    T, S, V, F = segment(St, 1.0, 1.0, 0.0, REST_SPEED)
+    V_end = max(REST_SPEED, 1.0 + math.log(SMALLEST_GAP) / St)
+    T, S, V, F = segment(St, 1.0, 1.0, 0.0, V_end)
+    warnings = []
+    if V_end > REST_SPEED:
+        warnings.append(f"the gap exp(-St) S0 is below {SMALLEST_GAP:g} S0 (not representable): the history "
+                        f"ends at S = {SMALLEST_GAP:g} S0 while the spheres still approach at {V_end:.3g} v0")
     return Collision(
         model="rigid", St=St, eps=eps, options={},
         t=T, S=S, v=V, force=F, alpha=np.zeros_like(S), film=S,
-        restitution_at_S0=None,
+        restitution_at_S0=None, warnings=warnings,
     )

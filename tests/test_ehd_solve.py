@@ -93,11 +93,19 @@ def test_profiles_and_saving(rebound, tmp_path):
 
 
 def test_plots(rebound, tmp_path):
+    import matplotlib
+    from matplotlib.figure import Figure
+
+    backend = matplotlib.get_backend()
     fig = plot_profiles(rebound, tmp_path / "p.png")
     assert (tmp_path / "p.png").stat().st_size > 1000
-    assert len(fig.axes) == 2
+    assert len(fig.axes) == 2 and isinstance(fig, Figure)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a coarse run, flagged under-resolved
         small = solve(5.0, 0.01, n_grid=60, rtol=1e-3)
         animate(small, tmp_path / "a.gif", max_frames=8)
     assert (tmp_path / "a.gif").stat().st_size > 1000
+    assert matplotlib.get_backend() == backend  # drawn on Figure objects, no pyplot, no matplotlib.use
+    for bad in (lambda: plot_profiles(rebound, tmp_path / "p.jpg2"), lambda: animate(small, tmp_path / "a.mp4")):
+        with pytest.raises(ValueError, match="formats"):
+            bad()

@@ -268,3 +268,10 @@ def test_plot_of_physical_inputs_in_si(tmp_path):
     labels = [a.get_xlabel() for a in history_figure(c).axes] + [a.get_ylabel() for a in history_figure(c).axes]
     assert {"t (µs)", "v (m/s)", "F (mN)", "S (µm)"} <= set(labels)
     assert not any("$" in s for s in labels)
+    from ehdcollide.models.ehd.plots import plot_profiles
+
+    e = collide(model="ehd", radius="1mm", velocity="0.05m/s", gap="10um", material="glass", wall=True,
+                n_grid=60, rtol=1e-3)
+    fig = plot_profiles(e)
+    assert [a.get_ylabel() for a in fig.axes] == ["film h (µm)", "pressure p (MPa)"]
+    assert fig.axes[1].get_xlabel() == "r (µm)"

@@ -25,6 +25,17 @@ def _profiles(collision):
     return p
 
 
+def _units(collision):
+    """Factors and labels of radius, film, pressure and time: SI (µm, MPa, µs) for a
+    collision set up from physical inputs, else the dimensionless scales."""
+    sc = collision.scales
+    if sc is None:
+        return ((1.0, "r / sqrt(R* S0)"), (1.0, "film h / S0"), (1.0, "pressure p S0^2 / (eta v0 R*)"),
+                (1.0, "", "{:.3g}"))
+    return ((np.sqrt(sc.R * sc.S0) * 1e6, "r (µm)"), (sc.S0 * 1e6, "film h (µm)"),
+            (sc.eta * sc.v0 * sc.R / sc.S0**2 / 1e6, "pressure p (MPa)"), (sc.t0 * 1e6, " µs", "{:.4g}"))
+
+
 def _key_times(collision):
     """Times of maximum flattening (largest alpha) and near rebound (largest -V)."""
     t_flat = float(collision.t[int(np.argmax(collision.alpha))])
@@ -50,20 +61,22 @@ def plot_profiles(collision, path_or_fig=None, rho_max: float | None = None):
     if rho_max is None:
         rho_max = min(p.rho[-1], 2.5 * max(1.0, float(np.sqrt(max(collision.max_deformation, 0)))))
     m = p.rho <= rho_max
+    (rk, rlab), (hk, hlab), (pk, plab), (tk, tunit, tfmt) = _units(collision)
+    r = p.rho[m] * rk
     for (label, t), col in zip(_key_times(collision), ("C0", "C3")):
         k = int(np.argmin(np.abs(p.t - t)))
         X = float(np.interp(p.t[k], collision.t, collision.S))
-        ax1.plot(p.rho[m], p.H[k, m], color=col, label=f"{label}, T={p.t[k]:.3g}")
-        ax1.plot(p.rho[m], X + 0.5 * p.rho[m] ** 2, color=col, ls="--", lw=0.8)
-        ax2.plot(p.rho[m], p.Pi[k, m], color=col)
-    ax1.set_ylabel("film H = h/S0")
+        ax1.plot(r, p.H[k, m] * hk, color=col, label=f"{label}, t = {tfmt.format(p.t[k] * tk)}{tunit}")
+        ax1.plot(r, (X + 0.5 * p.rho[m] ** 2) * hk, color=col, ls="--", lw=0.8)
+        ax2.plot(r, p.Pi[k, m] * pk, color=col)
+    ax1.set_ylabel(hlab)
     ax1.set_ylim(bottom=0)
     ax1.legend(fontsize=8, title="dashed: undeformed gap", title_fontsize=8)
     ax2.axhline(0, color="k", lw=0.5)
-    ax2.set_ylabel("pressure Pi = p S0^2/(eta v0 R*)")
-    ax2.set_xlabel("rho = r/sqrt(R* S0)")
-    fig.suptitle(f"EHD collision, St={collision.St:g}, eps={collision.eps:g}, "
-                 f"e={collision.restitution:.3g}")
+    ax2.set_ylabel(plab)
+    ax2.set_xlabel(rlab)
+    fig.suptitle(f"EHD collision, St = {collision.St:g}, ε = {collision.eps:g}, "
+                 f"e = {collision.restitution:.3g}")
     if hasattr(fig, "tight_layout") and not fig.get_constrained_layout():  # not a SubFigure
         fig.tight_layout()
     if path_or_fig is not None and fig is not path_or_fig:
@@ -85,25 +98,28 @@ def animate(collision, path_gif, fps: int = 15, max_frames: int = 80,
     ks = np.unique(np.searchsorted(p.t, np.linspace(p.t[0], p.t[-1], max_frames)).clip(0, p.t.size - 1))
     fig = new_figure(figsize=(6, 5))
     ax1, ax2 = fig.subplots(2, 1, sharex=True)
+    (rk, rlab), (hk, hlab), (pk, plab), (tk, tunit, tfmt) = _units(collision)
+    r = p.rho[m] * rk
     (lh,) = ax1.plot([], [], "C0")
     (lu,) = ax1.plot([], [], "C0--", lw=0.8)
     (lp,) = ax2.plot([], [], "C3")
-    ax1.set_xlim(0, rho_max)
-    ax1.set_ylim(0, 1.05 * float(np.max(p.H[:, m])))
-    lo, hi = float(np.min(p.Pi[:, m])), float(np.max(p.Pi[:, m]))
+    ax1.set_xlim(0, rho_max * rk)
+    ax1.set_ylim(0, 1.05 * float(np.max(p.H[:, m])) * hk)
+    lo, hi = float(np.min(p.Pi[:, m])) * pk, float(np.max(p.Pi[:, m])) * pk
     ax2.set_ylim(lo - 0.05 * (hi - lo), hi + 0.05 * (hi - lo))
-    ax1.set_ylabel("H")
-    ax2.set_ylabel("Pi")
-    ax2.set_xlabel("rho")
+    ax1.set_ylabel(hlab)
+    ax2.set_ylabel(plab)
+    ax2.set_xlabel(rlab)
     title = ax1.set_title("")
 
     def draw(k):
         X = float(np.interp(p.t[k], collision.t, collision.S))
         V = float(np.interp(p.t[k], collision.t, collision.v))
-        lh.set_data(p.rho[m], p.H[k, m])
-        lu.set_data(p.rho[m], X + 0.5 * p.rho[m] ** 2)
-        lp.set_data(p.rho[m], p.Pi[k, m])
-        title.set_text(f"St={collision.St:g} eps={collision.eps:g}  T={p.t[k]:.3f}  V={V:+.3f}")
+        lh.set_data(r, p.H[k, m] * hk)
+        lu.set_data(r, (X + 0.5 * p.rho[m] ** 2) * hk)
+        lp.set_data(r, p.Pi[k, m] * pk)
+        title.set_text(f"St = {collision.St:g}, ε = {collision.eps:g}, t = {tfmt.format(p.t[k] * tk)}{tunit}, "
+                       f"v / v0 = {V:+.3f}")
         return lh, lu, lp, title
 
     anim = FuncAnimation(fig, draw, frames=list(ks), blit=False)

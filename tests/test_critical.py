@@ -8,9 +8,9 @@ import pytest
 
 import ehdcollide
 from ehdcollide import REBOUND_THRESHOLD
+from ehdcollide.core.errors import InputError
 from ehdcollide.dem.batch import collide_many
 from ehdcollide.studies.critical import PAPER_A, PAPER_B, critical_many, critical_stokes, fit_critical, paper_St_c
-from ehdcollide.io.params import InputError
 
 
 def e_batch(St, eps):
@@ -52,13 +52,12 @@ def test_no_crossing_in_range():
 
 
 def test_failed_collision_stops_the_search(monkeypatch):
-    from ehdcollide import api
+    from ehdcollide.models import rigid
 
     def broken(St, eps):
         raise ArithmeticError("injected")
 
-    real = api._solver
-    monkeypatch.setattr(api, "_solver", lambda m: broken if m == "rigid" else real(m))
+    monkeypatch.setattr(rigid, "solve", broken)  # the registry looks the solver up at each call
     r = critical_stokes(1e-3, "rigid")
     assert r["St_c"] is None and "a collision failed" in r["St_c_note"] and "injected" in r["St_c_note"]
     assert r["St_escape_note"].startswith("not searched")
@@ -74,7 +73,8 @@ def test_fit_on_synthetic_data():
     rng = np.random.default_rng(1)
     St_c = PAPER_A * np.log(1 / (PAPER_B * eps)) + rng.normal(0, 1e-3, eps.size)
     fit = fit_critical(list(eps) + [1e-6], list(St_c) + [None])
-    assert fit["n"] == 4 and fit["A"] == pytest.approx(PAPER_A, abs=0.01) and fit["B"] == pytest.approx(PAPER_B, rel=0.2)
+    assert fit["n"] == 4 and fit["A"] == pytest.approx(PAPER_A, abs=0.01)
+    assert fit["B"] == pytest.approx(PAPER_B, rel=0.2)
     assert fit_critical([1e-3], [2.0]) is None and fit_critical([1e-3, 1e-2], [2.0, None]) is None
 
 

@@ -11,12 +11,14 @@ import numpy as np
 import pytest
 
 import ehdcollide
-from ehdcollide.studies import sweep
+from ehdcollide.core import outcome
+from ehdcollide.core.errors import InputError
 from ehdcollide.dem.batch import collide_many
-from ehdcollide.io.params import InputError
+from ehdcollide.studies import sweep
 from ehdcollide.studies.sweep import SweepSpec, journal_path, open_map, parse_grid, read_journal, run_map
 
-VARS = ("restitution", "restitution_at_S0", "outcome", "escaped", "max_deformation", "min_film", "status")
+VARS = ("restitution", "restitution_at_S0", "outcome", "escaped", "max_deformation", "min_film", "status", "code",
+        "failure", "warnings")
 
 
 def same(a, b):
@@ -67,7 +69,14 @@ def test_lat_map_dataset(tmp_path):
     assert a["model"] == "lat" and json.loads(a["options_json"]) == {"ck": 0.3} and a["option_ck"] == 0.3
     assert a["ehdcollide_version"] == ehdcollide.__version__ and a["command"] == "ehd map test"
     assert a["complete"] == 1 and a["n_done"] == 35 and a["n_failed"] == 0
-    assert (ds["status"].values == "ok").all()
+    # the kernel's per-case flags (core/outcome.py) are kept, and their words: no point failed here, and
+    # the caveats (the start's elastic energy at large eps, a closing film) are warnings with their sentences
+    # ("ok" everywhere before the kernel reported caveats)
+    np.testing.assert_array_equal(ds["code"].values, ref.status)
+    np.testing.assert_array_equal(ds["status"].values, outcome.words(ref.status).astype(str))
+    assert not outcome.is_failed(ref.status).any() and a["n_warning"] == int((ref.status != 0).sum())
+    for i, j in zip(*np.nonzero(ref.status)):
+        assert ds["warnings"].values[i, j] == "; ".join(outcome.describe(ref.status[i, j]))
     # the journal has a header and one line per point
     header, recs = read_journal(journal_path(out))
     assert header["sweep"]["model"] == "lat" and len(recs) == 35
@@ -163,29 +172,34 @@ def test_corrupt_journal_line(tmp_path):
 
 # -- failures ---------------------------------------------------------------
 def test_failing_point_recorded(tmp_path, monkeypatch):
-    from ehdcollide import api
     from ehdcollide.models import rigid
+
+    real = rigid.solve
 
     def solve(St, eps):
         if St == 2.0:
             raise FloatingPointError("injected failure")
-        return rigid.solve(St, eps)
+        return real(St, eps)
 
-    real = api._solver
-    monkeypatch.setattr(api, "_solver", lambda model: solve if model == "rigid" else real(model))
+    monkeypatch.setattr(rigid, "solve", solve)  # the registry looks the solver up at each call
     out = tmp_path / "f.nc"
     spec = SweepSpec("rigid", [1.0, 2.0, 3.0], [1e-3, 1e-2])
     res = run_map(spec, out, workers=1, progress="none")
     ds = res.dataset
     assert res.n_failed == 2 and res.n_computed == 6
     assert (ds["outcome"].values[1] == -1).all() and (ds["outcome"].values[[0, 2]] == 0).all()
-    assert str(ds["status"].values[1, 0]) == "failed: FloatingPointError: injected failure"
+    assert (ds["status"].values[1] == "failed").all() and (ds["status"].values[[0, 2]] == "ok").all()
+    assert str(ds["failure"].values[1, 0]) == "the rigid solver failed: FloatingPointError: injected failure"
+    assert outcome.is_failed(ds["code"].values[1]).all() and (ds["code"].values[[0, 2]] == 0).all()
     assert np.isnan(ds["restitution"].values[1]).all() and (ds["restitution"].values[[0, 2]] == 0).all()
+    # a failed point is never a stick
+    assert ds.attrs["n_failed"] == 2 and int((ds["outcome"].values == 0).sum()) == 4
     # failed points are done: a resume leaves them, --retry-failed recomputes them only
     assert run_map(spec, out, resume=True, progress="none").n_computed == 0
-    monkeypatch.setattr(api, "_solver", real)
+    monkeypatch.setattr(rigid, "solve", real)
     again = run_map(spec, out, resume=True, retry_failed=True, progress="none", workers=1)
     assert again.n_computed == 2 and again.n_failed == 0
+    assert (again.dataset["status"].values == "ok").all() and (again.dataset["failure"].values == "").all()
 
 
 def die_at_St2(model, options, St, eps):
@@ -199,7 +213,8 @@ def test_killed_worker_recorded(tmp_path):
     spec = SweepSpec("rigid", [1.0, 2.0, 3.0, 4.0], [1e-3])
     ds = run_map(spec, tmp_path / "w.nc", workers=2, progress="none", solver=die_at_St2).dataset
     assert list(ds["outcome"].values[:, 0]) == [0, -1, 0, 0]
-    assert "worker process died" in str(ds["status"].values[1, 0])
+    assert str(ds["status"].values[1, 0]) == "failed"
+    assert str(ds["failure"].values[1, 0]) == "the worker process died solving this point"
 
 
 # -- workers ----------------------------------------------------------------
@@ -227,7 +242,9 @@ def test_dask_local_cluster_identical(tmp_path):
 
 
 def test_progress_lines(capsys, monkeypatch):
-    monkeypatch.setattr(sweep, "PROGRESS_INTERVAL", 0.0)
+    from ehdcollide.studies import progress
+
+    monkeypatch.setattr(progress, "PROGRESS_INTERVAL", 0.0)
     p = sweep.Progress(10, 2, "lines", stream=sys.stderr)
     p.update(3)
     p.close()

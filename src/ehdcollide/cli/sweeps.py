@@ -3,8 +3,10 @@
 ``register(sub)`` adds all three to the subparsers object of ``ehd``'s parser
 (``register_map``, ``register_critical``, ``register_calibrate`` one by one);
 each sets ``run=<function(args) -> int>``. Exit codes as the rest of ``ehd``:
-0 done, 1 a solver failed, 2 bad input (an :class:`InputError`, one line),
-130 a map interrupted by Ctrl-C (finished points are kept: ``--resume``).
+0 done, 1 a solver failed, 2 bad input (an :class:`InputError`, one line,
+raised before any computation: options, grids, output paths), 130 a map
+stopped by SIGINT (Ctrl-C), 143 by SIGTERM (finished points are kept, the
+dataset of what is done is written: ``--resume``).
 """
 
 from __future__ import annotations
@@ -14,7 +16,8 @@ import shlex
 import sys
 
 from ehdcollide.cli.argtypes import number, positive_int, setting_or_text
-from ehdcollide.io.params import InputError
+from ehdcollide.core.errors import InputError
+from ehdcollide.models import registry
 
 #: Default calibration grid (ehd at ~0.2-2 s per point: about a minute on 2 cores).
 CALIBRATION_ST = "1,2,5,10,20,50,100"
@@ -28,9 +31,8 @@ def _ck(text: str):
 
 
 def _model_args(p, default="lat", what="model"):
-    from ehdcollide.api import MODELS
-
-    p.add_argument("--model", default=default, help=f"{what}: one of {', '.join(MODELS)} (default {default})")
+    p.add_argument("--model", default=default,
+                   help=f"{what}: one of {', '.join(registry.NAMES)} (default {default})")
     p.add_argument("--ck", type=_ck, help="LAT outer-deformation coefficient, 0 < ck <= 0.5, or 'auto' "
                                           "(the calibration against ehd; default 0.25)")
     p.add_argument("--shape", help="profile model: hertz, taylor, lat-exact or lat-paper")
@@ -39,21 +41,26 @@ def _model_args(p, default="lat", what="model"):
 
 
 def _options(args, model=None) -> dict:
-    from ehdcollide.api import MODELS
+    """The model options of ``--ck``, ``--shape`` and ``--set``, checked by the model's registry
+    entry (as ``ehd collide`` does) before any point runs."""
+    from ehdcollide.studies.spec import checked_options
 
-    model = model or args.model
-    if model not in MODELS:
-        raise InputError(f"--model: unknown '{model}' (known: {', '.join(MODELS)})")
+    spec = registry.get(model or args.model)
     options = dict(args.settings)
     if getattr(args, "ck", None) is not None:
-        if model not in ("lat", "profile"):
-            raise InputError(f"--ck: only the lat and profile models take ck, not '{model}'")
+        if not spec.takes_ck:
+            raise InputError(f"--ck: only the lat and profile models take ck, not '{spec.name}'")
         options["ck"] = args.ck
     if getattr(args, "shape", None) is not None:
-        if model != "profile":
-            raise InputError(f"--shape: only the profile model takes a shape, not '{model}'")
+        if spec.option("shape") is None:
+            raise InputError(f"--shape: only the profile model takes a shape, not '{spec.name}'")
         options["shape"] = args.shape
-    return options
+    return checked_options(spec.name, options)
+
+
+def _exit_code(signum) -> int:
+    """130 after SIGINT, 143 after SIGTERM (128 + the signal number)."""
+    return 128 + int(signum)
 
 
 def _command(args) -> str:
@@ -100,7 +107,7 @@ def register_map(sub):
     p.add_argument("--resume", action="store_true", help="continue the sweep of OUT's journal; recompute nothing done")
     p.add_argument("--retry-failed", action="store_true", help="with --resume: compute failed points again")
     p.add_argument("--overwrite", action="store_true", help="discard an existing OUT and its journal")
-    p.add_argument("--plot", metavar="FILE", help="draw the restitution over the plane (PNG, SVG, PDF)")
+    p.add_argument("--plot", metavar="FILE", help="draw the restitution over the plane (PNG, SVG, PDF, ...)")
     p.add_argument("--json", action="store_true", help="print one JSON object")
     p.add_argument("--quiet", action="store_true", help="no progress on stderr")
     p.set_defaults(run=run_map_command, _name="map", _parser=p)
@@ -109,6 +116,8 @@ def register_map(sub):
 
 def run_map_command(args) -> int:
     from ehdcollide.studies import sweep
+    from ehdcollide.studies.executors import Interrupted
+    from ehdcollide.studies.paths import check_dataset_path, check_plot_path
 
     options = _options(args)
     if args.exact and args.model != "lat":
@@ -117,43 +126,43 @@ def run_map_command(args) -> int:
         raise InputError("--retry-failed: only with --resume")
     if args.resume and args.overwrite:
         raise InputError("--resume/--overwrite: give one of them")
+    check_dataset_path(args.out, "--out")
+    if args.plot:
+        check_plot_path(args.plot, "--plot")
     St = sweep.parse_grid(args.St, "--St")
     eps = sweep.parse_grid(args.eps, "--eps")
     spec = sweep.SweepSpec(args.model, St, eps, options, exact=args.exact, St_spec=args.St, eps_spec=args.eps)
     progress = "none" if args.quiet else ("lines" if args.json else "auto")
-    res = sweep.run_map(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
-                        overwrite=args.overwrite, retry_failed=args.retry_failed, progress=progress,
-                        command=_command(args))
+    try:
+        res = sweep.run_map(spec, args.out, workers=args.workers, scheduler=args.scheduler, resume=args.resume,
+                            overwrite=args.overwrite, retry_failed=args.retry_failed, progress=progress,
+                            command=_command(args))
+    except Interrupted as exc:  # before any point ran
+        print(f"ehd: interrupted ({exc})", file=sys.stderr)
+        return _exit_code(exc.signum)
     ds = res.dataset
-    if args.plot:
+    if args.plot and not res.signal:
         sweep.plot_map(ds, args.plot)
-    oc = ds["outcome"].values
-    counts = {name: int((oc == code).sum()) for code, name in sweep.OUTCOMES.items()}
+    counts = sweep.outcome_counts(ds)
     summary = {
-        "out": res.out, "journal": res.journal, "plot": args.plot, "model": args.model, "options": spec.options,
+        "out": res.out, "journal": res.journal, "plot": args.plot if not res.signal else None,
+        "model": args.model, "options": spec.options,
         "method": spec.method, "shape": list(spec.shape), "points": res.n_points, "computed": res.n_computed,
-        "from_journal": res.n_skipped, "failed": counts["failed"], "stick": counts["stick"],
-        "rebound": counts["rebound"], "escape": counts["escape"], "not_computed": counts["not_computed"],
+        "from_journal": res.n_skipped, "failed": counts["failed"], "warning": counts["warning"],
+        "stick": counts["stick"], "rebound": counts["rebound"], "escape": counts["escape"],
+        "not_computed": counts["not_computed"],
         "escape_determined": not spec.fast, "complete": bool(ds.attrs["complete"]),
-        "interrupted": res.interrupted, "wall_s": res.wall_s,
+        "interrupted": res.interrupted, "signal": res.signal, "wall_s": res.wall_s,
     }
     if args.json:
         print(json.dumps(summary, allow_nan=False))
     else:
-        opts = " ".join(f"{k}={v}" for k, v in spec.options.items())
-        print(f"map {args.model}{' (' + opts + ')' if opts else ''}: {spec.shape[0]} x {spec.shape[1]} = "
-              f"{res.n_points} points -> {res.out}")
-        print(f"  computed {res.n_computed}, from the journal {res.n_skipped}, failed {counts['failed']}, "
-              f"not computed {counts['not_computed']}")
-        esc = f", escape {counts['escape']}" if not spec.fast else " (escape not determined by the batch kernel)"
-        print(f"  stick {counts['stick']}, rebound {counts['rebound']}{esc}")
-        rate = res.n_computed / res.wall_s * 60 if res.wall_s > 0 else 0.0
-        print(f"  wall time {res.wall_s:.3g} s ({rate:.4g} points/min); journal {res.journal}")
-        if args.plot:
-            print(f"  plot {args.plot}")
-        if counts["failed"]:
-            bad = sorted(set(str(s) for s in ds["status"].values.ravel() if str(s).startswith("failed")))
-            print(f"  failures ({len(bad)} distinct): " + " | ".join(bad[:3]))
+        _print_map(args, spec, res, ds, counts)
+    if res.signal:
+        name = signal_name(res.signal)
+        print(f"ehd: stopped by {name} with {res.n_points - counts['not_computed']} of {res.n_points} points "
+              f"done (dataset {res.out} written); continue with --resume", file=sys.stderr)
+        return _exit_code(res.signal)
     if res.interrupted:
         print(f"ehd: interrupted with {res.n_points - counts['not_computed']} of {res.n_points} points done; "
               f"continue with --resume", file=sys.stderr)
@@ -161,16 +170,45 @@ def run_map_command(args) -> int:
     return 0
 
 
+def signal_name(signum) -> str:
+    import signal
+
+    return signal.Signals(signum).name
+
+
+def _print_map(args, spec, res, ds, counts) -> None:
+    opts = " ".join(f"{k}={v}" for k, v in spec.options.items())
+    print(f"map {args.model}{' (' + opts + ')' if opts else ''}: {spec.shape[0]} x {spec.shape[1]} = "
+          f"{res.n_points} points -> {res.out}")
+    print(f"  computed {res.n_computed}, from the journal {res.n_skipped}, failed {counts['failed']}, "
+          f"with warnings {counts['warning']}, not computed {counts['not_computed']}")
+    esc = f", escape {counts['escape']}" if not spec.fast else " (escape not determined by the batch kernel)"
+    print(f"  stick {counts['stick']}, rebound {counts['rebound']}{esc}")
+    rate = res.n_computed / res.wall_s * 60 if res.wall_s > 0 else 0.0
+    print(f"  wall time {res.wall_s:.3g} s ({rate:.4g} points/min); journal {res.journal}")
+    if args.plot and not res.signal:
+        print(f"  plot {args.plot}")
+    if counts["failed"]:
+        bad = sorted({str(s) for s in ds["failure"].values.ravel() if str(s)})
+        print(f"  failures ({len(bad)} distinct): " + " | ".join(bad[:3]))
+    if counts["warning"]:
+        said = sorted({w for s in ds["warnings"].values.ravel() for w in str(s).split("; ") if w})
+        print(f"  warnings ({len(said)} distinct): " + " | ".join(w if len(w) <= 100 else w[:97] + "..."
+                                                              for w in said[:3]))
+
+
 # --------------------------------------------------------------------------
 # critical
 # --------------------------------------------------------------------------
 def register_critical(sub):
+    from ehdcollide.core.result import REBOUND_THRESHOLD
     from ehdcollide.studies.critical import ST_MAX, ST_MIN, TOL
 
     p = sub.add_parser(
         "critical", help="critical Stokes numbers of rebound and of escape",
         description="For each eps, bracket and bisect (relative tolerance --tol in St) the Stokes number where "
-                    "the restitution first exceeds REBOUND_THRESHOLD = 1e-3 (St_c, the paper's) and where the "
+                    "the restitution first exceeds --threshold (default REBOUND_THRESHOLD = 1e-3; St_c, the "
+                    "paper's) and where the "
                     "spheres first get back to S0 (St_escape). With several eps, fit "
                     "St_c = A ln(1/(B eps)) (paper eq. 30: A = 0.518, B = 25). --json prints a list with one "
                     "object per eps; the fit (the same in each) is under \"fit\".",
@@ -180,6 +218,8 @@ def register_critical(sub):
     p.add_argument("--tol", type=number, default=TOL, help=f"relative tolerance in St (default {TOL:g})")
     p.add_argument("--St-min", dest="St_min", type=number, default=ST_MIN, help=f"search from (default {ST_MIN:g})")
     p.add_argument("--St-max", dest="St_max", type=number, default=ST_MAX, help=f"search up to (default {ST_MAX:g})")
+    p.add_argument("--threshold", type=number, default=REBOUND_THRESHOLD,
+                   help=f"rebound criterion: restitution > THRESHOLD (default {REBOUND_THRESHOLD:g})")
     p.add_argument("--no-escape", action="store_true", help="skip the escape search")
     p.add_argument("--workers", type=positive_int, help="processes, one eps each (default: all cores)")
     p.add_argument("--json", action="store_true", help="print a JSON list, one object per eps")
@@ -189,19 +229,20 @@ def register_critical(sub):
 
 def run_critical_command(args) -> int:
     from ehdcollide.studies.critical import PAPER_A, PAPER_B, critical_many
-    from ehdcollide.studies.sweep import default_workers
+    from ehdcollide.studies.executors import default_workers
 
     options = _options(args)
     workers = args.workers or default_workers()
     res = critical_many(args.eps, args.model, options, workers=workers, tol=args.tol, St_min=args.St_min,
-                        St_max=args.St_max, escape=not args.no_escape)
+                        St_max=args.St_max, escape=not args.no_escape, threshold=args.threshold)
     if args.json:
         print(json.dumps(res, allow_nan=False))
         return 0
     opts = " ".join(f"{k}={v}" for k, v in options.items())
     print(f"critical Stokes numbers, model {args.model}{' (' + opts + ')' if opts else ''}, "
-          f"relative tolerance {args.tol:g} in St")
+          f"rebound: restitution > {args.threshold:g}, relative tolerance {args.tol:g} in St")
     print(f"  {'eps':>10}  {'St_c':>10}  {'eq. (30)':>10}  {'St_escape':>10}")
+
     def f(v):
         return "none" if v is None else f"{v:.5g}"
     for r in res:
@@ -236,7 +277,8 @@ def register_calibrate(sub):
                    help="a solver setting of the reference model (repeatable)")
     p.add_argument("--reference", metavar="FILE.nc",
                    help="keep the reference map here (resumed if it is the same sweep); default a temporary file")
-    p.add_argument("--write", metavar="FILE.json", help="write the calibration (e.g. src/ehdcollide/data/ck_calibration.json)")
+    p.add_argument("--write", metavar="FILE.json",
+                   help="write the calibration (e.g. src/ehdcollide/studies/data/ck_calibration.json)")
     p.add_argument("--no-loo", action="store_true", help="skip the leave-one-out errors (choose by the fit error)")
     p.add_argument("--workers", type=positive_int, help="local worker processes (default: all cores)")
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask.distributed scheduler for the reference map")
@@ -254,10 +296,16 @@ def run_calibrate_command(args) -> int:
     from ehdcollide import __version__
     from ehdcollide.studies import sweep
     from ehdcollide.studies.calibration import calibrate_dataset, write_calibration
+    from ehdcollide.studies.paths import check_dataset_path, check_json_path
 
     if args.against == "lat":
         raise InputError("--against: calibrating lat against itself means nothing; use ehd (or wells, profile)")
+    registry.get(args.against)
     options = _options(args, model=args.against)
+    if args.reference:
+        check_dataset_path(args.reference, "--reference")
+    if args.write:
+        check_json_path(args.write, "--write")
     St = sweep.parse_grid(args.St, "--St")
     eps = sweep.parse_grid(args.eps, "--eps")
     spec = sweep.SweepSpec(args.against, St, eps, options, St_spec=args.St, eps_spec=args.eps)
@@ -267,10 +315,10 @@ def run_calibrate_command(args) -> int:
         ref = args.reference or os.path.join(tmp, "reference.nc")
         res = sweep.run_map(spec, ref, workers=args.workers, scheduler=args.scheduler, resume=True,
                             progress=progress, command=_command(args))
-        if res.interrupted:
+        if res.interrupted or res.signal:
             print("ehd: interrupted" + (f"; continue with --reference {ref}" if args.reference else ""),
                   file=sys.stderr)
-            return 130
+            return _exit_code(res.signal) if res.signal else 130
         ds = res.dataset
     t_ref = time.monotonic() - t0
     result = calibrate_dataset(ds, loo=not args.no_loo)
@@ -294,8 +342,9 @@ def run_calibrate_command(args) -> int:
 
 def _print_calibration(r: dict, args) -> None:
     pts = r["points"]
-    print(f"ck calibration of lat against {args.against}: {len(pts)} points "
-          f"(St {args.St}, eps {args.eps}), {len(r['excluded'])} excluded")
+    print(f"ck calibration of lat against {args.against}: {len(pts)} clean points fitted "
+          f"(St {args.St}, eps {args.eps}); {r['n_excluded']} dropped ({r['n_failed']} failed, "
+          f"{r['n_warning']} with warnings)")
     print(f"  {'St':>7} {'eps':>8} {'e_ref':>8} {'e(0.25)':>8} {'diff':>8} {'ck_best':>8} {'ck_fit':>7}")
     for p in pts:
         ckb = "-" if p["ck_best"] is None else f"{p['ck_best']:.3f}"
@@ -313,7 +362,7 @@ def _print_calibration(r: dict, args) -> None:
     chosen = "constant" if r["choice"] == "constant" else f"fitted {r['fitted']['name']}"
     print(f"  ck = 'auto' uses: {chosen} ({r['choice_rule']})")
     for e in r["excluded"][:5]:
-        print(f"  excluded St={e['St']:g} eps={e['eps']:g}: {e['status']}")
+        print(f"  dropped St={e['St']:g} eps={e['eps']:g}: {e['status']}: {e['reason']}")
     if args.write:
         print(f"  written to {args.write}")
 

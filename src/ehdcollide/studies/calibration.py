@@ -16,13 +16,14 @@ form, with leave-one-out errors of both fits. The form with the smaller
 leave-one-out RMS error becomes ``ck = "auto"`` (:func:`auto_ck`), read from
 ``data/ck_calibration.json`` (written by ``ehd calibrate --write``).
 
-LAT restitutions come from the batch kernel :func:`ehdcollide.batch.collide_many`.
+LAT restitutions come from the batch kernel :func:`ehdcollide.dem.batch.collide_many`.
 """
 
 from __future__ import annotations
 
 import argparse
 import functools
+import hashlib
 import json
 import math
 import os
@@ -31,7 +32,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ehdcollide.io.params import InputError
+from ehdcollide.core import outcome
+from ehdcollide.core.errors import InputError
 from ehdcollide.core.result import REBOUND_THRESHOLD
 
 #: Where ``ck = "auto"`` reads its calibration.
@@ -86,21 +88,57 @@ def _fitted(c, features, lnSt, lneps, ranges):
     return np.clip(_features(features, lnSt, lneps, ranges) @ np.asarray(c, dtype=float), CK_MIN, CK_MAX)
 
 
+def _check_point(St, eps) -> None:
+    for name, v in (("St", St), ("eps", eps)):
+        if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
+            raise InputError(f"{name} must be a finite positive number, got {v!r}")
+
+
 def auto_ck(St: float, eps: float, path: str | None = None) -> float:
     """The calibrated ``ck`` at ``(St, eps)`` (``ck = "auto"`` of the lat model).
 
     A constant or a fitted form of :data:`FORMS` (whichever predicted the
     reference better when left out point by point), with ``St`` and ``eps``
     clamped to the calibration grid and ``ck`` to ``[CK_MIN, CK_MAX]``.
+    Outside the grid the value is the edge's: :func:`auto_ck_note` says so.
     """
-    for name, v in (("St", St), ("eps", eps)):
-        if not (isinstance(v, (int, float, np.floating)) and math.isfinite(v) and v > 0):
-            raise InputError(f"{name} must be a finite positive number, got {v!r}")
+    _check_point(St, eps)
     data = load_calibration(path)
     if data["choice"] == "constant":
         return float(data["constant"]["ck"])
     f = data["fitted"]
     return float(_fitted(f["c"], f["features"], math.log(St), math.log(eps), (f["lnSt_range"], f["lneps_range"])))
+
+
+def calibration_grid(path: str | None = None) -> tuple:
+    """``((St_min, St_max), (eps_min, eps_max))``: the range of the calibration points."""
+    pts = load_calibration(path)["points"]
+    S = [p["St"] for p in pts]
+    E = [p["eps"] for p in pts]
+    return (min(S), max(S)), (min(E), max(E))
+
+
+def auto_ck_note(St: float, eps: float, path: str | None = None) -> str | None:
+    """A sentence when ``(St, eps)`` lies outside the grid ``ck = "auto"`` was calibrated on, else ``None``.
+
+    There :func:`auto_ck` holds the value at the grid's edge (or the
+    constant): an extrapolation nobody checked.
+    """
+    _check_point(St, eps)
+    (s0, s1), (e0, e1) = calibration_grid(path)
+    if s0 <= St <= s1 and e0 <= eps <= e1:
+        return None
+    return (f"ck='auto' at (St, eps) = ({St:.3g}, {eps:.3g}) is outside its calibration grid "
+            f"(St in [{s0:g}, {s1:g}], eps in [{e0:g}, {e1:g}]): the value at the grid's edge is used")
+
+
+def calibration_sha256(path: str | None = None) -> str:
+    """SHA-256 of the calibration data file (default :data:`DATA_FILE`): part of a map's identity."""
+    p = Path(path) if path is not None else DATA_FILE
+    try:
+        return hashlib.sha256(p.read_bytes()).hexdigest()
+    except FileNotFoundError:
+        raise InputError(f"ck=auto: no calibration file {p} (run 'ehd calibrate --against ehd --write {p}')") from None
 
 
 def ck_argument(text: str):
@@ -191,8 +229,8 @@ def per_point_ck(St, eps, e_ref, e_grid=None):
                               f"the reference; nearest at {end})"))
             continue
         k = int(sign[0])
-        ck = brentq(lambda c: float(lat_restitution(St[n], eps[n], c)) - e_ref[n], _CK_GRID[k], _CK_GRID[k + 1],
-                    xtol=1e-6)
+        ck = brentq(lambda c, n=n: float(lat_restitution(St[n], eps[n], c)) - e_ref[n], _CK_GRID[k],
+                    _CK_GRID[k + 1], xtol=1e-6)
         out.append((float(ck), None))
     return out
 
@@ -281,25 +319,44 @@ def calibrate(St, eps, e_ref, *, loo: bool = True, forms=("linear", "quadratic")
 
 
 def calibrate_dataset(ds, *, loo: bool = True) -> dict:
-    """:func:`calibrate` on a reference map (``ehdcollide.sweep`` dataset).
+    """:func:`calibrate` on a reference map (a :func:`ehdcollide.studies.sweep.run_map` dataset).
 
-    Points that failed or whose status is not ``"ok"`` are left out (listed
-    under ``excluded``).
+    Only clean points are fitted: a failed point, a result with warnings or a
+    point not computed is left out, listed under ``excluded`` (with its
+    status and reason) and counted in ``n_excluded`` (``n_failed`` of them
+    failed, ``n_warning`` had warnings).
     """
     St2, eps2 = np.meshgrid(ds["St"].values, ds["eps"].values, indexing="ij")
     e = ds["restitution"].values
     status = ds["status"].values.astype(str)
-    use = np.isfinite(e) & (status == "ok")
+    why = _reasons(ds)
+    use = np.isfinite(e) & (status == outcome.OK)
+    if use.sum() < 2:
+        raise InputError(f"calibrate: {int(use.sum())} clean reference point(s) of {use.size} "
+                         f"({int((status == outcome.FAILED).sum())} failed, "
+                         f"{int((status == outcome.WARNING).sum())} with warnings): need at least two")
     result = calibrate(St2[use], eps2[use], e[use], loo=loo)
-    result["excluded"] = [{"St": float(St2[i, j]), "eps": float(eps2[i, j]), "status": str(status[i, j])}
+    result["excluded"] = [{"St": float(St2[i, j]), "eps": float(eps2[i, j]), "status": str(status[i, j]),
+                           "reason": why[i, j]}
                           for i, j in zip(*np.nonzero(~use))]
+    result["n_excluded"] = int((~use).sum())
+    result["n_failed"] = int((status == outcome.FAILED).sum())
+    result["n_warning"] = int((status == outcome.WARNING).sum())
     return result
+
+
+def _reasons(ds) -> np.ndarray:
+    """Per point: the failure, else the warnings, else the status."""
+    status = ds["status"].values.astype(str)
+    fail = ds["failure"].values.astype(str) if "failure" in ds else np.full(status.shape, "")
+    warn = ds["warnings"].values.astype(str) if "warnings" in ds else np.full(status.shape, "")
+    return np.where(fail != "", fail, np.where(warn != "", warn, status))
 
 
 def write_calibration(result: dict, path: str, *, provenance: dict) -> None:
     """Write ``result`` with its ``provenance`` (command, grid, reference) as JSON."""
     body = {"description": ("LAT ck calibrated against a reference model's restitution; used by ck='auto' "
-                            "(ehdcollide.calibration.auto_ck)"),
+                            "(ehdcollide.studies.calibration.auto_ck)"),
             "generated": {**provenance, "date": time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())},
             **result}
     tmp = os.fspath(path) + ".tmp"

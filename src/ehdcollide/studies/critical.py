@@ -5,7 +5,7 @@ bracketing (factors of 2 from a first guess, inside ``[St_min, St_max]``)
 and bisection in ``ln St`` until ``hi / lo - 1 <= tol``:
 
 * ``St_c``: the onset of any separating motion, ``restitution >
-  REBOUND_THRESHOLD`` (the paper's and Davis et al.'s critical Stokes number,
+  threshold`` (default ``REBOUND_THRESHOLD = 1e-3``; the paper's and Davis et al.'s critical Stokes number,
   fitted by eq. (30) ``St_c = 0.518 ln(1/(25 eps))``);
 * ``St_escape``: the onset of escape, the spheres getting back to ``S0``
   (``Collision.escaped``; what an experiment calls a rebound). It is searched
@@ -15,7 +15,9 @@ and bisection in ``ln St`` until ``hi / lo - 1 <= tol``:
 
 Both searches assume one crossing: the outcome changes once between the
 bracket ends. The value reported is the geometric mean of the final bracket,
-which is returned too.
+which is returned too. A collision that fails during a search stops that
+search: the value is ``None`` and the note says which collision failed and
+why (a failure is never taken as "no rebound").
 
 :func:`fit_critical` fits ``St_c = A ln(1/(B eps))`` by least squares.
 """
@@ -23,12 +25,13 @@ which is returned too.
 from __future__ import annotations
 
 import math
-import warnings
 
 import numpy as np
 
-from ehdcollide.io.params import InputError
+from ehdcollide.core import outcome
+from ehdcollide.core.errors import InputError
 from ehdcollide.core.result import REBOUND_THRESHOLD
+from ehdcollide.studies.spec import checked_options, uses_batch
 
 #: The paper's eq. (30): ``St_c = PAPER_A ln(1 / (PAPER_B eps))`` (fit to DSH).
 PAPER_A = 0.518
@@ -52,53 +55,66 @@ class PointFailed(RuntimeError):
 class Evaluator:
     """Outcome of one collision of ``model`` with ``options`` (cached).
 
-    ``lat`` with at most ``ck`` uses the batch kernel for the restitution
-    (``escape=False``) and :func:`ehdcollide.collide` for the escape.
+    The options are checked by the model's registry entry first. ``lat`` with
+    at most ``ck`` uses the batch kernel for the restitution and
+    :func:`ehdcollide.collide` for the escape. A failed collision raises
+    :class:`PointFailed`; caveats are collected in ``notes``.
     """
 
-    def __init__(self, model: str, options: dict | None = None):
-        from ehdcollide.studies.sweep import SweepSpec
-
+    def __init__(self, model: str, options: dict | None = None, threshold: float = REBOUND_THRESHOLD):
         self.model = model
-        self.options = dict(options or {})
-        # the checks of a sweep (model name, option names, ck)
-        spec = SweepSpec(model, [1.0], [1.0], self.options)
-        self.options = spec.options
-        self.fast = spec.fast
+        self.options = checked_options(model, options)
+        self.fast = uses_batch(model, self.options)
+        self.threshold = float(threshold)
         self.cache: dict = {}
         self.n_evaluations = 0
         self.notes: list = []
+
+    def _ck_note(self, St, eps):
+        if self.options.get("ck") == "auto":
+            from ehdcollide.studies.calibration import auto_ck_note
+
+            note = auto_ck_note(St, eps)
+            if note:
+                self._note(St, note)
 
     def restitution(self, St: float, eps: float) -> float:
         if self.fast:
             key = ("batch", St, eps)
             if key not in self.cache:
                 from ehdcollide.dem.batch import collide_many
+                from ehdcollide.studies.points import batch_codes
 
                 ck = self.options.get("ck", 0.25)
                 if ck == "auto":
                     from ehdcollide.studies.calibration import auto_ck
 
+                    self._ck_note(St, eps)
                     ck = auto_ck(St, eps)
                 r = collide_many([St], [eps], [float(ck)])
                 self.n_evaluations += 1
-                if int(r.status[0]) != 0:
-                    self._note(St, f"batch kernel status {int(r.status[0])}")
+                code = int(batch_codes(r)[0])
+                if outcome.is_failed(code):
+                    raise PointFailed(f"St={St:.6g}: " + "; ".join(outcome.describe(code)) + " (batch kernel)")
+                for text in outcome.describe(code):
+                    self._note(St, text)
                 self.cache[key] = float(r.restitution[0])
             return self.cache[key]
         return self.point(St, eps)["restitution"]
 
+    def rebound(self, St: float, eps: float) -> bool:
+        """``restitution > threshold``."""
+        return self.restitution(St, eps) > self.threshold
+
     def point(self, St: float, eps: float) -> dict:
         key = ("point", St, eps)
         if key not in self.cache:
-            from ehdcollide.studies.sweep import solve_point
+            from ehdcollide.studies.points import solve_point
 
             rec = solve_point(self.model, self.options, St, eps)
             self.n_evaluations += 1
             if rec["failed"]:
-                raise PointFailed(f"St={St:.6g}: {rec['status']}")
-            if rec["status"] not in ("ok",) and not rec["status"].startswith("stick"):
-                self._note(St, rec["status"])
+                raise PointFailed(f"St={St:.6g}: {rec['failure']}")
             for w in rec["warnings"]:
                 self._note(St, w)
             self.cache[key] = rec
@@ -150,72 +166,77 @@ def _crossing(pred, start, lo_lim, hi_lim, tol, known_false=None):
 
 
 def critical_stokes(eps: float, model: str = "lat", options: dict | None = None, *, tol: float = TOL,
-                    St_min: float = ST_MIN, St_max: float = ST_MAX, escape: bool = True) -> dict:
+                    St_min: float = ST_MIN, St_max: float = ST_MAX, escape: bool = True,
+                    threshold: float = REBOUND_THRESHOLD) -> dict:
     """The two critical Stokes numbers of ``model`` at ``eps``.
 
+    ``threshold``: a collision rebounds when its restitution exceeds it
+    (default :data:`~ehdcollide.core.result.REBOUND_THRESHOLD`).
+
     Returns a JSON-ready dict: ``eps``, ``model``, ``options``, ``tol``,
-    ``St_c`` and ``St_c_bracket`` (or ``None`` and ``St_c_note``),
-    ``St_escape``, ``St_escape_bracket`` and ``St_escape_note``,
-    ``paper_St_c`` (eq. 30), ``evaluations`` (collisions computed) and
-    ``notes`` (warnings of the collisions on the way).
+    ``threshold``, ``St_c`` and ``St_c_bracket`` (or ``None`` and
+    ``St_c_note``), ``St_escape``, ``St_escape_bracket`` and
+    ``St_escape_note``, ``paper_St_c`` (eq. 30), ``evaluations`` (collisions
+    computed) and ``notes`` (warnings of the collisions on the way). A failed
+    collision stops its search (``None``, the note names it).
     """
-    _check_search(eps, tol, St_min, St_max)
-    ev = Evaluator(model, options)
+    _check_search(eps, tol, St_min, St_max, threshold)
+    ev = Evaluator(model, options, threshold)
     out = {"eps": float(eps), "model": model, "options": dict(ev.options), "tol": tol,
+           "threshold": float(threshold),
            "St_c": None, "St_c_bracket": None, "St_c_note": None,
            "St_escape": None, "St_escape_bracket": None, "St_escape_note": None,
            "paper_St_c": paper_St_c(eps)}
     guess = out["paper_St_c"] or 1.0
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", RuntimeWarning)
+    try:
+        lo, hi = _crossing(lambda s: ev.rebound(s, eps), guess, St_min, St_max, tol)
+    except PointFailed as exc:
+        lo, hi = None, ("failed", f"search stopped: a collision failed ({exc})")
+    if lo is None:
+        kind, text = hi
+        out["St_c_note"] = {"already": f"rebound (restitution > {threshold:g}) {text}",
+                            "none": f"no rebound (restitution > {threshold:g}) {text}"}.get(kind, text)
+    else:
+        out["St_c"] = math.sqrt(lo * hi)
+        out["St_c_bracket"] = [lo, hi]
+    if not escape:
+        out["St_escape_note"] = "not searched"
+    elif lo is None and hi[0] == "failed":
+        out["St_escape_note"] = "not searched: " + out["St_c_note"]
+    else:
+        start = hi if lo is not None else St_min
+        known = lo if lo is not None else None
         try:
-            lo, hi = _crossing(lambda s: ev.restitution(s, eps) > REBOUND_THRESHOLD,
-                               guess, St_min, St_max, tol)
+            elo, ehi = _crossing(lambda s: ev.escaped(s, eps), start, St_min, St_max, tol, known_false=known)
         except PointFailed as exc:
-            lo, hi = None, ("failed", f"a collision failed ({exc})")
-        if lo is None:
-            kind, text = hi
-            out["St_c_note"] = {"already": f"rebound (restitution > {REBOUND_THRESHOLD:g}) {text}",
-                                "none": f"no rebound (restitution > {REBOUND_THRESHOLD:g}) {text}"}.get(kind, text)
+            elo, ehi = None, ("failed", f"search stopped: a collision failed ({exc})")
+        if elo is None:
+            kind, text = ehi
+            why = {"already": f"escape back to S0 {text}",
+                   "none": f"no escape back to S0 {text}"}.get(kind, text)
+            if model == "lat" and kind == "none":
+                why += ("; in the lat model the rigid suction (eq. 7) of the nearly closed film "
+                        "holds the spheres (docs/models.md)")
+            out["St_escape_note"] = why
         else:
-            out["St_c"] = math.sqrt(lo * hi)
-            out["St_c_bracket"] = [lo, hi]
-        if not escape:
-            out["St_escape_note"] = "not searched"
-        elif lo is None and hi[0] == "failed":
-            out["St_escape_note"] = "not searched: " + out["St_c_note"]
-        else:
-            start = hi if lo is not None else St_min
-            known = lo if lo is not None else None
-            try:
-                elo, ehi = _crossing(lambda s: ev.escaped(s, eps), start, St_min, St_max, tol,
-                                     known_false=known)
-            except PointFailed as exc:
-                elo, ehi = None, ("failed", f"a collision failed ({exc})")
-            if elo is None:
-                kind, text = ehi
-                why = {"already": f"escape back to S0 {text}",
-                       "none": f"no escape back to S0 {text}"}.get(kind, text)
-                if model == "lat" and kind == "none":
-                    why += ("; in the lat model the rigid suction (eq. 7) of the nearly closed film "
-                            "holds the spheres (docs/models.md)")
-                out["St_escape_note"] = why
-            else:
-                out["St_escape"] = math.sqrt(elo * ehi)
-                out["St_escape_bracket"] = [elo, ehi]
+            out["St_escape"] = math.sqrt(elo * ehi)
+            out["St_escape_bracket"] = [elo, ehi]
     out["evaluations"] = ev.n_evaluations
     out["notes"] = sorted(set(ev.notes))[:20]
     return out
 
 
-def _check_search(eps, tol, St_min, St_max):
-    for name, v in (("eps", eps), ("tol", tol), ("St_min", St_min), ("St_max", St_max)):
+def _check_search(eps, tol, St_min, St_max, threshold=REBOUND_THRESHOLD):
+    for name, v in (("eps", eps), ("tol", tol), ("St_min", St_min), ("St_max", St_max),
+                    ("threshold", threshold)):
         if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
             raise InputError(f"{name} must be a finite positive number, got {v!r}")
     if not tol < 0.5:
         raise InputError(f"tol must be < 0.5 (relative, in St), got {tol!r}")
     if not St_min < St_max:
         raise InputError(f"St_min must be < St_max, got {St_min!r} >= {St_max!r}")
+    if not threshold < 1:
+        raise InputError(f"threshold must lie in (0, 1) (a restitution), got {threshold!r}")
 
 
 def fit_critical(eps, St_c) -> dict | None:
@@ -251,17 +272,14 @@ def critical_many(eps_list, model: str = "lat", options: dict | None = None, *, 
     if not eps_list:
         raise InputError("eps: give at least one value")
     for e in eps_list:
-        _check_search(e, kw.get("tol", TOL), kw.get("St_min", ST_MIN), kw.get("St_max", ST_MAX))
-    Evaluator(model, options)  # option errors before any work
+        _check_search(e, kw.get("tol", TOL), kw.get("St_min", ST_MIN), kw.get("St_max", ST_MAX),
+                      kw.get("threshold", REBOUND_THRESHOLD))
+    options = checked_options(model, options)  # option errors before any work
     jobs = [(e, model, options, kw) for e in eps_list]
     if workers > 1 and len(jobs) > 1:
-        import concurrent.futures as cf
-        import multiprocessing as mp
+        from ehdcollide.studies.executors import process_pool
 
-        from ehdcollide.studies.sweep import _worker_init
-
-        with cf.ProcessPoolExecutor(max_workers=min(workers, len(jobs)), mp_context=mp.get_context("spawn"),
-                                    initializer=_worker_init) as pool:
+        with process_pool(min(workers, len(jobs))) as pool:
             results = list(pool.map(_one, jobs))
     else:
         results = [_one(j) for j in jobs]

@@ -4,6 +4,9 @@ Every curve comes from a model run here: ``ehd`` where the paper shows the DSH
 solution, ``wells`` where it shows Wells, ``lat`` with ``ck = 0.5`` and ``0.25``
 where it shows both, ``rigid`` for eq. (7). Nothing is typed in. :func:`make_all`
 draws the figures and returns the numbers behind the claims of section 4.
+
+Figures are :class:`matplotlib.figure.Figure` objects saved with their own
+``savefig`` (no pyplot): the backend of a running session is never touched.
 """
 
 from __future__ import annotations
@@ -11,15 +14,15 @@ from __future__ import annotations
 import json
 import math
 import time
-import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from matplotlib.figure import Figure
 
 from ehdcollide.api import collide
-from ehdcollide.io.plot import MODEL_COLOURS, plt
 from ehdcollide.core.result import Collision
+from ehdcollide.io.plot import MODEL_COLOURS
 
 #: Resolution presets: the ``ehd`` settings and the size of the sweeps.
 RESOLUTIONS = {
@@ -55,9 +58,10 @@ class Study:
         if key not in self._cache:
             if self.progress:
                 self.progress(f"{model} St={St:.4g} eps={eps:.3g} {options or ''}")
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)  # kept in Collision.status
-                self._cache[key] = collide(St, eps, model=model, **options)
+            c = collide(St, eps, model=model, **options)  # caveats travel in c.warnings
+            if not c.ok:  # a figure needs every curve: say which run has none
+                raise RuntimeError(f"{model} St={St:g} eps={eps:g} {options or ''}: {c.failure}")
+            self._cache[key] = c
         return self._cache[key]
 
 
@@ -96,7 +100,8 @@ def _runs_with(study, St, eps, models=("ehd", "wells")):
 
 def figure2(study):
     """Velocity against time, St = 5, eps = 0.01: DSH, Wells, ck = 0.5 and 0.25."""
-    fig, ax = plt.subplots(figsize=(6, 4.2), layout="constrained")
+    fig = Figure(figsize=(6, 4.2), layout="constrained")
+    ax = fig.subplots()
     _velocity_axes(ax, _runs_with(study, 5, 0.01), r"Fig. 2: St = 5, $\epsilon$ = 0.01")
     return fig
 
@@ -125,7 +130,8 @@ def figure3(study, T=2.0):
     S = float(np.interp(p.t[k], dsh.t, dsh.S))
     A = float(np.interp(p.t[k], dsh.t, dsh.alpha))
     rho = np.linspace(0, 2.0, 400)
-    fig, ax = plt.subplots(figsize=(6, 4.2), layout="constrained")
+    fig = Figure(figsize=(6, 4.2), layout="constrained")
+    ax = fig.subplots()
     ax.plot(p.rho, p.H[k], "o", ms=3, mfc="none", color=MODEL_COLOURS["ehd"],
             markevery=(0, 6), label=f"DSH (ehd), $v_0t/S_0$ = {p.t[k]:.2f}")
     for ck in (0.5, 0.25):
@@ -143,7 +149,8 @@ def figure3(study, T=2.0):
 
 def figure4(study):
     """Force against S/S0, St = 5, eps = 0.01: DSH, ck = 0.5 and 0.25."""
-    fig, ax = plt.subplots(figsize=(6, 4.2), layout="constrained")
+    fig = Figure(figsize=(6, 4.2), layout="constrained")
+    ax = fig.subplots()
     dsh = study.run("ehd", 5, 0.01)
     ax.plot(dsh.S, dsh.force, "o", ms=3, mfc="none", color=MODEL_COLOURS["ehd"], label=_label("ehd"),
             markevery=max(1, len(dsh.t) // 50))
@@ -160,7 +167,8 @@ def figure4(study):
 
 def figure5(study):
     """Velocity against time, eps = 0.01, St = 2.5 and 10: Wells, ck = 0.5, 0.25 (and DSH)."""
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), layout="constrained")
+    fig = Figure(figsize=(11, 4.2), layout="constrained")
+    axes = fig.subplots(1, 2)
     for ax, St, tag in zip(axes, (2.5, 10.0), "ab"):
         _velocity_axes(ax, _runs_with(study, St, 0.01), f"Fig. 5({tag}): St = {St:g}, $\\epsilon$ = 0.01")
     return fig
@@ -179,7 +187,8 @@ def figure6(study):
                                      tol=study.preset["critical_tol"], escape=False))
     St_c = [f["St_c"] for f in found]
     fit = fit_critical(eps, St_c)
-    fig, ax = plt.subplots(figsize=(6, 4.2), layout="constrained")
+    fig = Figure(figsize=(6, 4.2), layout="constrained")
+    ax = fig.subplots()
     ax.semilogx(eps, [np.nan if s is None else s for s in St_c], "o", color=MODEL_COLOURS["ehd"],
                 mfc="none", label="DSH (ehd)")
     grid = np.geomspace(eps.min() / 2, min(eps.max() * 2, 0.039), 100)
@@ -205,7 +214,8 @@ def restitution_sweep(study):
 
 def figure7(study, sweep):
     """Restitution against St for several eps: DSH (ehd), ck = 0.25 and Wells."""
-    fig, ax = plt.subplots(figsize=(6.5, 4.5), layout="constrained")
+    fig = Figure(figsize=(6.5, 4.5), layout="constrained")
+    ax = fig.subplots()
     St = np.array(sweep["St"])
     styles = zip(sweep["eps"], ("-", "--", ":", "-.", (0, (5, 1))), "os^Dv")
     for i, (eps, ls, marker) in enumerate(styles):
@@ -223,7 +233,8 @@ def figure7(study, sweep):
 
 def figure8(study):
     """Velocity and force, St = 5, eps = 1e-3 and 1e-4: rigid against the present model."""
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), layout="constrained")
+    fig = Figure(figsize=(11, 7), layout="constrained")
+    axes = fig.subplots(2, 2)
     for col, (eps, tag) in enumerate(((1e-3, "a"), (1e-4, "b"))):
         rig, lat = study.run("rigid", 5, eps), study.run("lat", 5, eps, ck=0.25)
         lat_phase = _own(lat)
@@ -320,7 +331,8 @@ def claims(study, sweep, crit) -> list[dict]:
         "numbers": {"max_dv_approach": float(dv.max()), "e_lat": lat4.restitution, "e_ehd": dsh4.restitution},
         "holds": bool(dv.max() < 0.05 and dsh4.restitution < 0.05),
         "detail": f"on the approach |v_rigid - v_lat| <= {dv.max():.3f} v0, but the elastic models "
-                  f"rebound with e = {lat4.restitution:.3f} (lat) and {dsh4.restitution:.3f} (ehd), the rigid one sticks",
+                  f"rebound with e = {lat4.restitution:.3f} (lat) and {dsh4.restitution:.3f} (ehd), "
+                  "the rigid one sticks",
     })
     return out
 
@@ -344,7 +356,6 @@ def make_all(out_dir, resolution: str = "default", progress=None) -> dict:
             path = out_dir / f"{name}.{ext}"
             fig.savefig(path, dpi=130)
             files.append(str(path))
-        plt.close(fig)
 
     save(figure2(study), "figure2")
     save(figure3(study), "figure3")

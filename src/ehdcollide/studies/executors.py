@@ -1,0 +1,261 @@
+"""Where the tasks of a map run: this process, a crash-tolerant process pool, numba threads, dask.
+
+A *task* is ``(indices, payload)``; ``fn(payload)`` returns one record per
+index (it never raises: a failure is a record) and ``on_result(indices,
+records)`` takes them in the parent. ``on_lost(payload, reason)`` gives the
+records of a task whose worker died. Workers run one BLAS/OpenMP thread and
+one numba thread each, so a result does not depend on where it ran.
+
+Signals: :func:`stop_on_signals` turns the first SIGINT or SIGTERM into
+:class:`Interrupted`; every executor then stops its workers at once (a pool's
+processes are killed: the points in flight are not in the journal and are
+computed again on resume) and re-raises.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import contextlib
+import os
+import signal
+import threading
+import time
+
+from ehdcollide.core.errors import InputError
+from ehdcollide.studies.points import first_line
+
+
+class Interrupted(KeyboardInterrupt):
+    """SIGINT or SIGTERM: ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signal.Signals(signum).name)
+        self.signum = int(signum)
+
+
+class SignalStop:
+    """The state of :func:`stop_on_signals`: ``signum`` (the first signal seen, or ``None``)."""
+
+    def __init__(self):
+        self.signum = None
+        self.armed = True
+
+    def disarm(self) -> None:
+        """From now on signals are only noted: the cleanup runs to its end."""
+        self.armed = False
+
+    def _handle(self, signum, frame):
+        if self.signum is None:
+            self.signum = int(signum)
+        if self.armed:
+            self.armed = False
+            raise Interrupted(signum)
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """SIGINT and SIGTERM raise :class:`Interrupted` once; later ones are noted only.
+
+    Yields a :class:`SignalStop`. Outside the main thread (where handlers
+    cannot be set) only a plain Ctrl-C reaches the code, as usual.
+    """
+    stop = SignalStop()
+    if threading.current_thread() is not threading.main_thread():
+        yield stop
+        return
+    before = {s: signal.signal(s, stop._handle) for s in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield stop
+    finally:
+        for s, h in before.items():
+            signal.signal(s, h)
+
+
+# -- threads ----------------------------------------------------------------------
+_CONTROLLER = None
+
+
+def one_blas_thread():
+    """A context in which BLAS/OpenMP libraries use one thread (threadpoolctl)."""
+    global _CONTROLLER
+    if _CONTROLLER is None:
+        from threadpoolctl import ThreadpoolController
+
+        _CONTROLLER = ThreadpoolController()
+    return _CONTROLLER.limit(limits=1)
+
+
+@contextlib.contextmanager
+def numba_threads(n: int):
+    """numba's thread count set to ``n`` (at most the configured maximum), restored after."""
+    import numba
+
+    before = numba.get_num_threads()
+    numba.set_num_threads(max(1, min(n, numba.config.NUMBA_NUM_THREADS)))
+    try:
+        yield
+    finally:
+        numba.set_num_threads(before)
+
+
+_LIMITS = None
+
+
+def worker_init():
+    """Spawned pool workers: one BLAS/OpenMP and numba thread; Ctrl-C left to the parent."""
+    global _LIMITS
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    for var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ[var] = "1"
+    # numba is imported with the package already: its thread count is set at
+    # run time (changing NUMBA_NUM_THREADS now would be refused).
+    import numba
+    from threadpoolctl import threadpool_limits
+
+    numba.set_num_threads(1)
+    _LIMITS = threadpool_limits(limits=1)
+
+
+def default_workers() -> int:
+    """The cores this process may use."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # pragma: no cover
+        return max(1, os.cpu_count() or 1)
+
+
+# -- in this process ----------------------------------------------------------------
+def run_serial(tasks, fn, on_result) -> None:
+    for idx, payload in tasks:
+        on_result(idx, fn(payload))
+
+
+def run_batch_local(tasks, fn, on_result, workers: int) -> None:
+    """Chunks of the batch kernel here, on ``workers`` numba threads."""
+    with numba_threads(workers):
+        run_serial(tasks, fn, on_result)
+
+
+# -- process pool -------------------------------------------------------------------
+@contextlib.contextmanager
+def process_pool(workers: int):
+    """A spawned :class:`~concurrent.futures.ProcessPoolExecutor` (:func:`worker_init`).
+
+    On leaving normally the pool is shut down; on an exception (an
+    :class:`Interrupted` included) its processes are killed first, so the
+    exception propagates within a fraction of a second and no worker is left.
+    """
+    import multiprocessing as mp
+
+    before = set(mp.active_children())
+    pool = cf.ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context("spawn"),
+                                  initializer=worker_init)
+    try:
+        yield pool
+    except BaseException:
+        kill_workers(set(mp.active_children()) - before)
+        pool.shutdown(wait=True, cancel_futures=True)
+        raise
+    pool.shutdown(wait=True, cancel_futures=True)
+
+
+def kill_workers(procs, timeout: float = 5.0) -> None:
+    """SIGKILL the processes ``procs`` and reap them (they hold nothing to save)."""
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.kill()
+    deadline = time.monotonic() + timeout
+    for p in procs:
+        with contextlib.suppress(Exception):
+            p.join(max(0.0, deadline - time.monotonic()))
+
+
+def run_pool(tasks, fn, on_result, on_lost, workers: int) -> None:
+    """The tasks in a spawned process pool; a pool broken by a dying worker is restarted.
+
+    The tasks in flight when a worker died are run again one at a time; one
+    that breaks the pool while alone gets ``on_lost(payload, reason)``.
+    """
+    from concurrent.futures.process import BrokenProcessPool
+
+    queue = list(reversed(tasks))  # pop() from the end keeps the order
+    suspects: list = []
+    while queue or suspects:
+        running: dict = {}
+        with process_pool(workers) as pool:
+            while queue or suspects or running:
+                limit = 1 if suspects else 2 * workers
+                while len(running) < limit and (suspects or queue):
+                    alone = limit == 1 and not running
+                    item = suspects.pop() if suspects else queue.pop()
+                    running[pool.submit(fn, item[1])] = (item, alone)
+                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                if not any(isinstance(f.exception(), BrokenProcessPool) for f in finished):
+                    for fut in finished:
+                        item, _ = running.pop(fut)
+                        on_result(item[0], fut.result())
+                    continue
+                # a worker died: every future of this pool ends now
+                cf.wait(running)
+                lost = []
+                for fut, (item, alone) in running.items():
+                    if fut.exception() is None:
+                        on_result(item[0], fut.result())
+                    else:
+                        lost.append((item, alone))
+                for item, alone in lost:
+                    if alone and len(lost) == 1:
+                        on_result(item[0], on_lost(item[1], "the worker process died solving this point"))
+                    else:
+                        suspects.append(item)
+                break  # a new pool for what is left
+
+
+# -- dask.distributed -----------------------------------------------------------------
+def connect(scheduler: str, workers: int):
+    """``(client, cluster)`` for ``scheduler`` (``"local"``: a new LocalCluster)."""
+    try:
+        import distributed
+    except ImportError:
+        raise InputError("--scheduler: needs dask.distributed (pip install 'dask[distributed]')") from None
+    if scheduler == "local":
+        cluster = distributed.LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                                           dashboard_address=None)
+        return distributed.Client(cluster), cluster
+    try:
+        return distributed.Client(scheduler, timeout=20), None
+    except Exception as exc:
+        raise InputError(f"--scheduler: cannot connect to {scheduler}: {first_line(exc)}") from None
+
+
+def run_dask(tasks, fn, on_result, on_lost, client) -> None:
+    """The same tasks on a dask.distributed cluster (at most twice its threads in flight)."""
+    import distributed
+
+    running: dict = {}
+    try:
+        slots = max(1, sum(client.nthreads().values()))
+        queue = list(reversed(tasks))
+        while queue or running:
+            while len(running) < 2 * slots and queue:
+                item = queue.pop()
+                payload = item[1]
+                if payload[0] == "chunk":  # one numba thread per dask thread
+                    payload = payload + (1,)
+                running[client.submit(fn, payload, pure=False)] = item
+            try:
+                res = distributed.wait(list(running), timeout=5, return_when="FIRST_COMPLETED")
+            except Exception as exc:
+                if "Timeout" in type(exc).__name__:
+                    continue
+                raise
+            for fut in res.done:
+                item = running.pop(fut)
+                try:
+                    recs = fut.result()
+                except Exception as exc:  # KilledWorker, a lost worker
+                    recs = on_lost(item[1], first_line(exc))
+                on_result(item[0], recs)
+    finally:
+        for fut in running:
+            fut.cancel()

@@ -288,3 +288,68 @@ def test_map_command(capsys, tmp_path):
 def test_map_command_errors(capsys, tmp_path, args, words):
     code, _, err = cli(capsys, "map", "--out", str(tmp_path / "x.nc"), *args)
     assert code == 2 and words in err and len(err.strip().splitlines()) == 1
+
+
+# -- signals ------------------------------------------------------------------
+def _alive(pids):
+    import psutil
+
+    out = []
+    for pid in pids:
+        try:
+            if psutil.Process(pid).status() != psutil.STATUS_ZOMBIE:
+                out.append(pid)
+        except psutil.NoSuchProcess:
+            pass
+    return out
+
+
+@pytest.mark.parametrize("signum, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_signal_to_the_map_process(tmp_path, signum, code):
+    """SIGINT or SIGTERM sent to the `ehd map` process itself (not its group), with a pool of
+    workers: it exits within a few seconds, leaves no worker, writes a valid journal and the
+    dataset of what was done; --resume finishes the sweep."""
+    import psutil
+
+    out = tmp_path / "s.nc"
+    grid = ["--St", "2:20:3", "--eps", "1e-3,1e-2"]
+    args = [sys.executable, "-m", "ehdcollide.cli", "map", "--model", "lat", "--exact", *grid,
+            "--out", str(out), "--workers", "2", "--quiet", "--json"]
+    proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    path = journal_path(out)
+    t0 = time.monotonic()
+    try:
+        while time.monotonic() - t0 < 60 and proc.poll() is None:
+            if os.path.exists(path) and len(open(path).read().splitlines()) >= 3:  # header + 2 points
+                break
+            time.sleep(0.02)
+        children = [c.pid for c in psutil.Process(proc.pid).children(recursive=True)]
+        sent = time.monotonic()
+        proc.send_signal(signum)
+        stdout, stderr = proc.communicate(timeout=30)
+        waited = time.monotonic() - sent
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+    assert proc.returncode == code, stderr.decode()
+    assert waited < 10, f"took {waited:.1f} s to stop"  # measured: 2-4 s (dataset writing, on a busy machine)
+    assert children, "no worker process was running"
+    deadline = time.monotonic() + 5
+    while _alive(children) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert not _alive(children)
+    summary = json.loads(stdout)
+    assert summary["interrupted"] and summary["signal"] == signum and not summary["complete"]
+    header, recs = read_journal(path)  # valid: every line complete
+    assert 2 <= len(recs) < 6, "the sweep finished before the signal"
+    ds = open_map(out)
+    assert ds.attrs["n_done"] == len({(r["i"], r["j"]) for r in recs}) and ds.attrs["complete"] == 0
+    assert (ds["outcome"].values >= 0).sum() == ds.attrs["n_done"]  # the points done, none failed
+    from ehdcollide.cli import main
+
+    assert main(["map", "--model", "lat", "--exact", *grid, "--out", str(out), "--workers", "1", "--resume",
+                 "--quiet"]) == 0
+    done = open_map(out)
+    assert done.attrs["complete"] == 1 and done.attrs["n_failed"] == 0
+    assert len(read_journal(path)[1]) == 6

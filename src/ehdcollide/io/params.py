@@ -131,6 +131,14 @@ def positive(value: float, name: str) -> float:
     return float(value)
 
 
+def positive_quantity(value, unit: str, name: str) -> float:
+    """:func:`quantity` that must be finite and > 0; the message quotes the value as given."""
+    x = quantity(value, unit, name)
+    if not (math.isfinite(x) and x > 0):
+        raise InputError(f"{name} must be finite and > 0, got {str(value).strip()}")
+    return x
+
+
 def _lookup(table: dict, name, what: str):
     found = {k.lower(): v for k, v in table.items()}.get(str(name).strip().lower())
     if found is None:
@@ -336,9 +344,9 @@ def physical_case(*, radius, velocity, gap, fluid_name="water", viscosity=None,
     wall
         If true the second body is a plane wall, rigid unless ``material2``.
     """
-    R1 = positive(quantity(radius, "m", "radius"), "radius")
-    v0 = positive(quantity(velocity, "m/s", "velocity"), "velocity")
-    S0 = positive(quantity(gap, "m", "gap"), "gap")
+    R1 = positive_quantity(radius, "m", "radius")
+    v0 = positive_quantity(velocity, "m/s", "velocity")
+    S0 = positive_quantity(gap, "m", "gap")
     if material_name is None:
         if E is None or nu is None or density is None:
             raise InputError("material: give a material name or all of E, nu and density")
@@ -348,7 +356,7 @@ def physical_case(*, radius, velocity, gap, fluid_name="water", viscosity=None,
         mat1 = _with_overrides(material(material_name), E, nu, density)
     mat1 = material(mat1)
     if viscosity is not None:
-        fl = fluid(Fluid("user", positive(quantity(viscosity, "Pa*s", "viscosity"), "viscosity")))
+        fl = fluid(Fluid("user", positive_quantity(viscosity, "Pa*s", "viscosity")))
     else:
         fl = fluid(fluid_name)
     if wall:
@@ -356,7 +364,7 @@ def physical_case(*, radius, velocity, gap, fluid_name="water", viscosity=None,
             raise InputError("radius2: a wall has no radius")
         body2 = Wall(None if material2 is None else material(material2))
     else:
-        R2 = R1 if radius2 is None else positive(quantity(radius2, "m", "radius2"), "radius2")
+        R2 = R1 if radius2 is None else positive_quantity(radius2, "m", "radius2")
         body2 = Sphere(R2, mat1 if material2 is None else material(material2))
     case = PhysicalCase(Sphere(R1, mat1), body2, fl, v0, S0)
     if S0 > GAP_REFUSED * case.R:

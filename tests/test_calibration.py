@@ -3,13 +3,17 @@
 import argparse
 import json
 import math
+import os
 
 import numpy as np
 import pytest
 
-from ehdcollide.studies.calibration import (CK_MAX, CK_MIN, auto_ck, calibrate, ck_argument,
-                                    lat_restitution, load_calibration, write_calibration)
-from ehdcollide.io.params import InputError
+from ehdcollide.core.errors import InputError
+from ehdcollide.studies import calibration as cal
+from ehdcollide.studies.calibration import CK_MAX, CK_MIN, auto_ck, calibrate, ck_argument, lat_restitution
+
+auto_ck_note, calibration_grid = cal.auto_ck_note, cal.calibration_grid
+load_calibration, write_calibration = cal.load_calibration, cal.write_calibration
 
 St = np.array([3.0, 5.0, 10.0, 30.0, 3.0, 5.0, 10.0, 30.0])
 eps = np.array([1e-4] * 4 + [1e-2] * 4)
@@ -83,6 +87,14 @@ def test_auto_ck_range_and_errors():
         assert CK_MIN <= auto_ck(s, e) <= CK_MAX
     # outside the grid it is clamped to the grid's edge
     assert auto_ck(1e4, 1e-2) == auto_ck(100.0, 1e-2)
+    # ... and says so: inside the grid no note, outside (either end, either axis) a note naming the grid
+    (s0, s1), (e0, e1) = calibration_grid()
+    assert (s0, s1, e0, e1) == (1.0, 100.0, 1e-5, 1e-1)
+    for s, e in ((s0, e0), (s1, e1), (5.0, 1e-2)):
+        assert auto_ck_note(s, e) is None
+    for s, e in ((0.99, 1e-3), (100.5, 1e-3), (5.0, 0.9e-5), (5.0, 0.11)):
+        note = auto_ck_note(s, e)
+        assert note is not None and "outside its calibration grid" in note and "St in [1, 100]" in note
     with pytest.raises(InputError, match="St"):
         auto_ck(-1.0, 1e-3)
     with pytest.raises(InputError, match="eps"):
@@ -126,6 +138,50 @@ def test_calibrate_command_tiny_grid(capsys, tmp_path):
             assert float(lat_restitution(p["St"], p["eps"], p["ck_best"])) == pytest.approx(p["e_ref"], abs=1e-5)
     code = main(["calibrate", "--against", "lat"])
     assert code == 2 and "--against" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--set", "n_grid=-1"], "n_grid"), (["--write", "ck.txt"], "--write"), (["--reference", "r.csv"], "--reference"),
+    (["--against", "nope"], "model"),
+])
+def test_calibrate_command_checks_first(capsys, tmp_path, args, words):
+    """Settings and output paths are checked before the reference map runs."""
+    from ehdcollide.cli import main
+
+    args = [a if not a.endswith((".txt", ".csv")) else str(tmp_path / a) for a in args]
+    code = main(["calibrate", "--St", "5,10", "--eps", "1e-2", "--workers", "1", "--quiet", *args])
+    err = capsys.readouterr().err
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1
+    assert os.listdir(tmp_path) == []
+
+
+def test_calibrate_dataset_fits_clean_points_only(tmp_path):
+    """Failed points and results with warnings are dropped, counted and listed."""
+    from ehdcollide.core import outcome
+    from ehdcollide.studies.dataset import assemble
+
+    St2, eps2 = [3.0, 5.0, 10.0, 30.0], [1e-4]
+    e = lat_restitution(np.array(St2), 1e-4, 0.2)
+    recs = []
+    for i, s in enumerate(St2):
+        rec = {"i": i, "j": 0, "St": s, "eps": 1e-4, "failed": False, "status": "ok", "code": 0, "failure": None,
+               "restitution": float(e[i]), "restitution_at_S0": None, "rebound": bool(e[i] > 1e-3),
+               "escaped": False, "max_deformation": 1.0, "min_film": 0.1, "warnings": [], "time": 0.1}
+        if i == 1:
+            rec.update(failed=True, status="failed", code=outcome.FAILED_SOLVER, failure="injected",
+                       restitution=None, rebound=None, escaped=None)
+        if i == 2:
+            rec.update(status="warning", warnings=["under-resolved"])
+        recs.append(rec)
+    header = {"sweep": {"model": "ehd", "options": {}, "method": "collide", "St": St2, "eps": eps2,
+                        "version": "test"}}
+    from ehdcollide.studies.calibration import calibrate_dataset
+
+    r = calibrate_dataset(assemble(header, recs), loo=False)
+    assert len(r["points"]) == 2 and [p["St"] for p in r["points"]] == [3.0, 30.0]
+    assert (r["n_excluded"], r["n_failed"], r["n_warning"]) == (2, 1, 1)
+    assert [(x["St"], x["status"], x["reason"]) for x in r["excluded"]] == \
+        [(5.0, "failed", "injected"), (10.0, "warning", "under-resolved")]
 
 
 def test_map_with_ck_auto(tmp_path):

@@ -121,3 +121,56 @@ def test_lat_rebounds_at_all_St_for_large_eps():
     r = critical_stokes(1e-2, "lat", escape=False)
     assert r["St_c"] is None and "already at St = 0.01" in r["St_c_note"]
     assert collide_many(np.geomspace(0.01, 5, 30), 1e-2).restitution.min() > REBOUND_THRESHOLD
+
+
+def test_threshold():
+    """--threshold sets the rebound criterion; the default is REBOUND_THRESHOLD."""
+    r3 = critical_stokes(1e-5, "lat", tol=1e-3, escape=False)
+    r6 = critical_stokes(1e-5, "lat", tol=1e-3, escape=False, threshold=1e-6)
+    assert r3["threshold"] == REBOUND_THRESHOLD and r6["threshold"] == 1e-6
+    lo, hi = r6["St_c_bracket"]
+    assert e_batch(lo, 1e-5) <= 1e-6 < e_batch(hi, 1e-5)
+    assert r6["St_c"] < r3["St_c"]  # a smaller criterion: rebound from a smaller St (measured 2.32 < 4.03)
+    # at eps = 1e-3 the paper's start already rebounds by 1e-6 at St = 0.01
+    r = critical_stokes(1e-3, "lat", escape=False, threshold=1e-6)
+    assert r["St_c"] is None and "rebound (restitution > 1e-06) already at St = 0.01" in r["St_c_note"]
+    with pytest.raises(InputError, match="threshold"):
+        critical_stokes(1e-3, "lat", threshold=1.5)
+
+
+def test_failed_batch_case_is_not_a_stick(monkeypatch):
+    """A batch case with a failure bit stops the search: it is never taken as "no rebound"."""
+    from ehdcollide.core import outcome
+    from ehdcollide.dem import batch
+
+    def failing(St, eps, ck, **kw):
+        n = np.size(St)
+        return type("R", (), {"restitution": np.full(n, np.nan), "rebound": np.zeros(n, bool),
+                              "status": np.full(n, outcome.FAILED_NOT_RELAXED),
+                              "failed": np.ones(n, bool)})()
+
+    monkeypatch.setattr(batch, "collide_many", failing)
+    r = critical_stokes(1e-3, "lat", escape=False)
+    assert r["St_c"] is None and "search stopped: a collision failed" in r["St_c_note"]
+    assert "not relaxed" in r["St_c_note"]
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--model", "ehd", "--set", "n_grid=-1"], "n_grid"),
+    (["--model", "lat", "--set", "bogus=1"], "bogus"),
+    (["--model", "lat", "--threshold", "0"], "threshold"),
+])
+def test_command_checks_settings_first(capsys, args, words):
+    from ehdcollide.cli import main
+
+    code = main(["critical", "--eps", "1e-3", *args])
+    out, err = capsys.readouterr()
+    assert code == 2 and words in err and len(err.strip().splitlines()) == 1 and out == ""
+
+
+def test_command_threshold_in_json(capsys):
+    from ehdcollide.cli import main
+
+    code = main(["critical", "--model", "lat", "--eps", "1e-3", "--no-escape", "--threshold", "1e-6", "--json"])
+    out = json.loads(capsys.readouterr().out)
+    assert code == 0 and out[0]["threshold"] == 1e-6

@@ -284,6 +284,8 @@ def test_map_command(capsys, tmp_path):
     (["--St", "1", "--eps", "1e-3", "--set", "bogus=1"], "bogus"),
     (["--St", "1", "--eps", "1e-3", "--workers", "0"], "--workers"),
     (["--St", "1", "--eps", "1e-3", "--retry-failed"], "--retry-failed"),
+    (["--St", "1", "--eps", "1e-3", "--model", "ehd", "--set", "n_grid=-1"], "n_grid"),
+    (["--St", "1", "--eps", "1e-3", "--model", "ehd", "--set", "rtol=abc"], "rtol"),
 ])
 def test_map_command_errors(capsys, tmp_path, args, words):
     code, _, err = cli(capsys, "map", "--out", str(tmp_path / "x.nc"), *args)
@@ -353,3 +355,93 @@ def test_signal_to_the_map_process(tmp_path, signum, code):
     done = open_map(out)
     assert done.attrs["complete"] == 1 and done.attrs["n_failed"] == 0
     assert len(read_journal(path)[1]) == 6
+
+
+# -- output paths, checked before any computation ------------------------------
+@pytest.mark.parametrize("name, option, words", [
+    ("map.txt", "--out", ".nc (NetCDF-4)"), ("map", "--out", "without an extension"),
+    ("nodir/map.nc", "--out", "does not exist"), ("x.jpg2", "--plot", ".png"),
+])
+def test_map_output_paths(capsys, tmp_path, name, option, words):
+    out = str(tmp_path / (name if option == "--out" else "m.nc"))
+    plot = ["--plot", str(tmp_path / name)] if option == "--plot" else []
+    code, _, err = cli(capsys, "map", "--model", "ehd", "--St", "1:10:3", "--eps", "1e-3", "--out", out, *plot)
+    assert code == 2 and err.startswith(f"ehd: error: {option}:") and words in err
+    assert len(err.strip().splitlines()) == 1
+    assert not os.listdir(tmp_path) or os.listdir(tmp_path) == ["nodir"]  # nothing computed, nothing written
+
+
+def test_plot_is_figure_based(tmp_path):
+    """The map plot does not touch pyplot (the backend of a running session)."""
+    import matplotlib
+
+    backend = matplotlib.get_backend()
+    ds = run_map(SweepSpec("lat", parse_grid("1:10:4"), parse_grid("1e-4:1e-2:3")), tmp_path / "p.nc",
+                 progress="none").dataset
+    sweep.plot_map(ds, tmp_path / "p.svg")
+    assert (tmp_path / "p.svg").stat().st_size > 5_000 and matplotlib.get_backend() == backend
+    with pytest.raises(InputError, match="--plot"):
+        sweep.plot_map(ds, tmp_path / "p.jpg2")
+
+
+# -- outcomes of the batch kernel ------------------------------------------------
+def test_batch_failures_and_warnings(tmp_path, monkeypatch):
+    """A case the kernel flags as failed is a failed point (NaN, never a stick); a warning keeps its result."""
+    from ehdcollide.dem import batch
+
+    real = batch.collide_many
+
+    def flagged(St, eps, ck, **kw):
+        r = real(St, eps, ck, **kw)
+        status = np.zeros(np.shape(r.status), dtype=np.int64)
+        status[0] = outcome.FAILED_STEP_LIMIT
+        status[1] = outcome.WARN_START_ENERGY
+        failed = outcome.is_failed(status)
+        e = np.where(failed, np.nan, r.restitution)
+        return type("R", (), {"restitution": e, "rebound": np.where(failed, False, r.rebound),
+                              "max_deformation": np.where(failed, np.nan, r.max_deformation),
+                              "status": status, "failed": failed})()
+
+    monkeypatch.setattr(batch, "collide_many", flagged)
+    res = run_map(SweepSpec("lat", [0.5, 1.0, 2.0], [1e-5]), tmp_path / "b.nc", progress="none")
+    ds = res.dataset
+    assert res.n_failed == 1 and res.n_warning == 1 and ds.attrs["n_ok"] == 1
+    assert list(ds["outcome"].values[:, 0]) == [-1, 0, 0] and list(ds["status"].values[:, 0]) == \
+        ["failed", "warning", "ok"]
+    assert np.isnan(ds["restitution"].values[0, 0]) and np.isfinite(ds["restitution"].values[1:, 0]).all()
+    assert list(ds["code"].values[:, 0]) == [outcome.FAILED_STEP_LIMIT, outcome.WARN_START_ENERGY, 0]
+    assert "step limit" in str(ds["failure"].values[0, 0])
+    assert str(ds["warnings"].values[1, 0]) == outcome.CODES[outcome.WARN_START_ENERGY]
+
+
+def test_legacy_kernel_codes_are_failures():
+    from ehdcollide.studies.points import batch_codes
+
+    legacy = type("R", (), {"status": np.array([0, 1, 2])})()
+    assert list(batch_codes(legacy)) == [0, outcome.FAILED_NOT_RELAXED, outcome.FAILED_STEP_LIMIT]
+
+
+# -- ck = "auto" ---------------------------------------------------------------
+def test_auto_ck_map_refuses_a_changed_calibration(tmp_path, monkeypatch):
+    from ehdcollide.studies import calibration
+
+    spec = SweepSpec("lat", [2.0, 5.0], [1e-3], {"ck": "auto"})
+    out = tmp_path / "a.nc"
+    run_map(spec, out, progress="none", max_points=1)
+    header, _ = read_journal(journal_path(out))
+    assert header["sweep"]["ck_calibration_sha256"] == calibration.calibration_sha256()
+    changed = tmp_path / "ck.json"
+    changed.write_bytes(calibration.DATA_FILE.read_bytes() + b" ")
+    monkeypatch.setattr(calibration, "DATA_FILE", changed)
+    with pytest.raises(InputError, match="calibration data changed"):
+        run_map(spec, out, resume=True, progress="none")
+    monkeypatch.undo()
+    assert run_map(spec, out, resume=True, progress="none").n_computed == 1
+
+
+def test_auto_ck_outside_its_grid_warns(tmp_path):
+    ds = run_map(SweepSpec("lat", [5.0, 1000.0], [1e-3], {"ck": "auto"}), tmp_path / "o.nc",
+                 progress="none").dataset
+    assert str(ds["status"].values[0, 0]) == "ok" and str(ds["warnings"].values[0, 0]) == ""
+    assert str(ds["status"].values[1, 0]) == "warning"
+    assert "outside its calibration grid" in str(ds["warnings"].values[1, 0])

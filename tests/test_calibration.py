@@ -22,15 +22,16 @@ eps = np.array([1e-4] * 4 + [1e-2] * 4)
 def test_recovers_a_known_constant_ck():
     e_ref = lat_restitution(St, eps, 0.15)
     r = calibrate(St, eps, e_ref, loo=False)
-    assert r["constant"]["ck"] == pytest.approx(0.15, abs=2e-3)
-    assert r["constant"]["rms"] < 1e-4
+    # measured: |ck - 0.15| = 8.5e-8, rms 1.6e-8 (bounded minimize_scalar, xatol 1e-5)
+    assert r["constant"]["ck"] == pytest.approx(0.15, abs=3e-7)
+    assert r["constant"]["rms"] < 5e-8
     for p in r["points"]:
-        if p["e_ref"] > 1e-3:
-            assert p["ck_best"] == pytest.approx(0.15, abs=1e-3)
+        if p["e_ref"] > 1e-3:  # brentq, xtol 1e-6 (measured: exact to round-off)
+            assert p["ck_best"] == pytest.approx(0.15, abs=3e-6)
         else:  # St = 3, eps = 1e-4 sticks: no single ck reproduces it
             assert p["ck_best"] is None and "sticks" in p["ck_best_note"]
     # ck = 0.25 is then measurably off, and over-predicts (larger ck, livelier rebound)
-    assert r["paper_ck"]["rms"] > 0.01 and r["paper_ck"]["mean"] > 0
+    assert r["paper_ck"]["rms"] > 0.01 and r["paper_ck"]["mean"] > 0  # measured: rms 0.0187, mean +0.0174
 
 
 def test_recovers_a_ck_that_varies_and_prefers_the_fit():
@@ -39,16 +40,17 @@ def test_recovers_a_ck_that_varies_and_prefers_the_fit():
     r = calibrate(St, eps, e_ref, loo=True, forms=("linear",))
     assert r["choice"] == "fitted" and r["fitted"]["name"] == "linear"
     assert r["fitted"]["loo_rms"] < r["constant"]["loo_rms"]
-    assert r["fitted"]["rms"] < 2e-3
+    # measured: rms 4.6e-9, c = [0.3 + 5.8e-8, -0.05 - 1.8e-8, 5.6e-9] (Nelder-Mead, xatol 1e-5)
+    assert r["fitted"]["rms"] < 1.5e-8
     c = r["fitted"]["c"]
-    assert c[1] == pytest.approx(-0.05, abs=0.01) and abs(c[2]) < 0.01
+    assert c[1] == pytest.approx(-0.05, abs=6e-8) and abs(c[2]) < 2e-8
 
 
 def test_stick_points_have_no_best_ck():
     St2, eps2 = np.array([0.5, 10.0]), np.array([1e-5, 1e-3])
     r = calibrate(St2, eps2, np.array([0.0, float(lat_restitution(10.0, 1e-3, 0.2))]), loo=False)
     assert r["points"][0]["ck_best"] is None and "sticks" in r["points"][0]["ck_best_note"]
-    assert r["points"][1]["ck_best"] == pytest.approx(0.2, abs=1e-3)
+    assert r["points"][1]["ck_best"] == pytest.approx(0.2, abs=3e-6)  # brentq xtol 1e-6 (measured: exact)
 
 
 def test_calibrate_input_errors():
@@ -108,7 +110,8 @@ def test_write_and_load_round_trip(tmp_path):
     write_calibration(r, path, provenance={"command": "test"})
     data = json.loads(path.read_text())
     assert data["generated"]["command"] == "test" and "date" in data["generated"]
-    assert auto_ck(5.0, 1e-3, path=str(path)) == pytest.approx(0.2, abs=0.02)
+    # measured: 0.2 to round-off (8e-17): the fit of a constant ck starts from the per-point ck
+    assert auto_ck(5.0, 1e-3, path=str(path)) == pytest.approx(0.2, abs=1e-12)
     with pytest.raises(InputError, match="no calibration file"):
         load_calibration(str(tmp_path / "missing.json"))
 
@@ -135,7 +138,8 @@ def test_calibrate_command_tiny_grid(capsys, tmp_path):
     # the per-point ck reproduces the reference restitution
     for p in d["points"]:
         if p["ck_best"] is not None:
-            assert float(lat_restitution(p["St"], p["eps"], p["ck_best"])) == pytest.approx(p["e_ref"], abs=1e-5)
+            # measured: 4.4e-9 and 1.4e-12 (brentq in ck, xtol 1e-6)
+            assert float(lat_restitution(p["St"], p["eps"], p["ck_best"])) == pytest.approx(p["e_ref"], abs=1.5e-8)
     code = main(["calibrate", "--against", "lat"])
     assert code == 2 and "--against" in capsys.readouterr().err
 

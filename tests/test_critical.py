@@ -25,7 +25,8 @@ def test_lat_bracket_one_eps():
     # the full LAT solver (Radau) agrees on either side of the bracket
     assert not ehdcollide.collide(lo * 0.99, 1e-3, model="lat").rebound
     assert ehdcollide.collide(hi * 1.01, 1e-3, model="lat").rebound
-    assert r["St_c"] == pytest.approx(1.6548, rel=2e-3)  # recorded: docs/sweeps.md
+    # recorded in docs/sweeps.md as 1.655; measured 1.654835 (2.1e-5 from 1.6548)
+    assert r["St_c"] == pytest.approx(1.6548, rel=6e-5)
     assert r["paper_St_c"] == pytest.approx(0.518 * math.log(1 / 0.025))
     assert r["St_escape"] is None and r["St_escape_note"] == "not searched"
 
@@ -73,8 +74,9 @@ def test_fit_on_synthetic_data():
     rng = np.random.default_rng(1)
     St_c = PAPER_A * np.log(1 / (PAPER_B * eps)) + rng.normal(0, 1e-3, eps.size)
     fit = fit_critical(list(eps) + [1e-6], list(St_c) + [None])
-    assert fit["n"] == 4 and fit["A"] == pytest.approx(PAPER_A, abs=0.01)
-    assert fit["B"] == pytest.approx(PAPER_B, rel=0.2)
+    # measured (this seed): |A - 0.518| = 2.4e-4, |B / 25 - 1| = 2.1e-3
+    assert fit["n"] == 4 and fit["A"] == pytest.approx(PAPER_A, abs=7e-4)
+    assert fit["B"] == pytest.approx(PAPER_B, rel=6e-3)
     assert fit_critical([1e-3], [2.0]) is None and fit_critical([1e-3, 1e-2], [2.0, None]) is None
 
 

@@ -89,7 +89,7 @@ def test_exact_map_matches_collide(tmp_path):
         c = ehdcollide.collide(s, 1e-2, model="lat")
         # (the sweep runs with one BLAS thread: round-off may differ from this process)
         assert ds["restitution"].values[i, 0] == pytest.approx(c.restitution, rel=1e-12)
-        assert ds["min_film"].values[i, 0] == pytest.approx(c.min_gap, rel=1e-9)
+        assert ds["min_film"].values[i, 0] == pytest.approx(c.min_gap, rel=1e-12)  # measured: equal
         assert ds["escaped"].values[i, 0] == int(c.escaped)
     assert "film closes" in str(ds["warnings"].values[1, 0])  # St = 20: the flagged singular end
 

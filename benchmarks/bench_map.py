@@ -55,11 +55,11 @@ def main(argv):
         dt = time.perf_counter() - t0
         ds = r.dataset
         t_point = ds["solve_time"].values
-        ok = int((ds["status"].values == "ok").sum())
+        ok = int(ds.attrs["n_ok"])
         print(f"ehd {n_st} x {n_eps} map (St 1..100, eps 1e-5..1e-1) on {workers} workers: {dt:.1f} s, "
               f"{r.n_computed / dt * 60:.0f} points/min (pool start included); "
               f"one point {np.nanmean(t_point):.2f} s mean, {np.nanmax(t_point):.2f} s max; "
-              f"{ok} of {r.n_points} status ok, {r.n_failed} failed")
+              f"{ok} of {r.n_points} ok, {r.n_warning} with warnings, {r.n_failed} failed")
 
 
 if __name__ == "__main__":

@@ -34,7 +34,8 @@ def check_output(path, option: str, formats: dict, *, directory_ok: bool = False
     path = os.fspath(path)
     ext = extension(path)
     if ext not in formats:
-        known = ", ".join(f"{e} ({name})" for e, name in formats.items())
+        known = (", ".join(f"{e} ({name})" for e, name in formats.items()) if len(formats) <= 3
+                 else ", ".join(sorted(formats)))
         what = f"'{ext}'" if ext else "a file without an extension"
         raise InputError(f"{option}: cannot write {what} ({path}); it writes {known}")
     parent = os.path.dirname(os.path.abspath(path.rstrip("/")))

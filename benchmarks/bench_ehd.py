@@ -106,8 +106,8 @@ def main():
         t_base = time.perf_counter() - t0  # kernel matrix cached: same footing as t_solve
     st = c.extra["stats"]
     print(f"EHD St={ST:g} eps={EPS:g}, grid n_grid={c.options['n_grid']}, one BLAS thread")
-    print(f"| method | wall time [s] | e | steps | Jacobians | LUs |")
-    print(f"| --- | --- | --- | --- | --- | --- |")
+    print("| method | wall time [s] | e | steps | Jacobians | LUs |")
+    print("| --- | --- | --- | --- | --- | --- |")
     print(f"| ehd.solve (BDF2 + Newton, analytic Jacobian), best of {args.repeat} | {t_solve:.3f} | "
           f"{c.restitution:.6f} | {st['steps']} | {st['jacobians']} | {st['factorizations']} |")
     print(f"| ehd.solve first call (incl. kernel matrix) | {t_first:.3f} | {c.restitution:.6f} | | | |")

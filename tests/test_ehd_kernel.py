@@ -4,8 +4,7 @@ import numpy as np
 import pytest
 
 from ehdcollide.models.ehd import DEFAULTS
-from ehdcollide.models.ehd.kernel import (elastic_matrix, gauss_log_rule, hertz_displacement,
-                                          hertz_pressure)
+from ehdcollide.models.ehd.kernel import elastic_matrix, gauss_log_rule, hertz_displacement, hertz_pressure
 from ehdcollide.models.ehd.solver import build_system
 
 

@@ -37,8 +37,8 @@ Profiles (:data:`PROFILES`):
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 

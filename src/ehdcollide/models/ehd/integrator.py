@@ -7,7 +7,8 @@ algebraic). The step from ``T_n`` to ``T_{n+1} = T_n + h`` (``omega = h/h_{n-1}`
     c0 = (1+2 omega)/(1+omega),
 
 is solved by Newton with the matrix ``(c0/h) M - dg/dy``, LU-factored (the
-caller limits BLAS to one thread, see :func:`.solver.solve`) and kept over steps while Newton converges (it is refreshed when an
+caller limits BLAS to one thread, see :func:`.solver.solve`) and kept over
+steps while Newton converges (it is refreshed when an
 iteration contracts slowly, and refactored when ``c0/h`` drifts by more than
 30 %). The local error is estimated from the third divided difference of the
 last four solutions, ``err = y''' h^2 (h + h_{n-1}) / (6 c0)``, and measured in

@@ -36,7 +36,7 @@ displacement is added to the last column of the matrix.
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 from scipy.integrate import quad
@@ -45,7 +45,7 @@ from scipy.special import ellipkm1
 __all__ = ["gauss_log_rule", "elastic_matrix", "hertz_displacement", "hertz_pressure"]
 
 
-@lru_cache(maxsize=None)
+@cache
 def gauss_log_rule(n: int = 8) -> tuple[np.ndarray, np.ndarray]:
     """Nodes and weights of the n-point Gauss rule for ``Int_0^1 f(t) (-ln t) dt``.
 

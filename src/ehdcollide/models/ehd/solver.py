@@ -43,6 +43,7 @@ from functools import lru_cache
 import numpy as np
 
 from ehdcollide.core.result import Collision
+
 from .grid import hertz_radius, make_grid
 from .integrator import BDF2, StepFailure
 from .kernel import elastic_matrix

@@ -5,9 +5,10 @@ import math
 import numpy as np
 import pytest
 
+from ehdcollide.core import outcome
+from ehdcollide.core.result import REBOUND_THRESHOLD
 from ehdcollide.dem.batch import collide_many, jacobian
 from ehdcollide.models import lat
-from ehdcollide.core.result import REBOUND_THRESHOLD
 
 # corners and the middle of St in [0.5, 100], eps in [1e-5, 0.1], and the paper's case
 CASES = [(0.5, 1e-1), (100.0, 1e-5), (100.0, 1e-1), (5.0, 1e-2), (2.0, 1e-3), (20.0, 3e-4)]
@@ -27,7 +28,14 @@ def test_restitution_matches_lat_solve(reference):
         assert r.rebound[i] == ref.rebound
         # lat.solve's maximum is over its steps; it is below the true one
         assert r.max_deformation[i] == pytest.approx(ref.max_deformation, rel=1e-4)
-        assert r.status[i] == 0
+        # no failure, and the warnings lat.solve gives (the start's energy at eps = 0.1)
+        assert not r.failed[i]
+        assert bool(r.status[i] & outcome.WARN_START_ENERGY) == any("start" in w for w in ref.warnings)
+        # film closing: flagged wherever lat.solve flags it (collide_many's end comes earlier,
+        # so it can flag a film that lat.solve sees reopen; see batch.collide_many)
+        if any("film closes" in w for w in ref.warnings):
+            assert r.status[i] & outcome.WARN_FILM_CLOSES
+        assert r.status[i] & ~(outcome.WARN_START_ENERGY | outcome.WARN_FILM_CLOSES) == 0
 
 
 def test_stick_case_gives_the_creep_speed():
@@ -94,3 +102,46 @@ def test_jacobian_is_the_derivative_of_rates():
             xm[m] -= d
             fd[:, m] = (np.array(lat.rates(*xp, k, ck, St)[:3]) - np.array(lat.rates(*xm, k, ck, St)[:3])) / (2 * d)
         np.testing.assert_allclose(fd, full, rtol=1e-5, atol=1e-6 * np.abs(full).max())
+
+
+def test_failure_codes_and_their_outputs():
+    r = collide_many([5.0, 5.0], 1e-2, max_steps=5)
+    np.testing.assert_array_equal(r.status & outcome.FAILED_MASK, outcome.FAILED_STEP_LIMIT)
+    assert r.failed.all() and np.isnan(r.restitution).all() and not r.rebound.any()
+    assert list(r.outcome) == ["failed", "failed"]
+    r = collide_many(5.0, 1e-2, t_max=0.5, max_deformation=True)
+    assert r.status & outcome.FAILED_NOT_RELAXED and r.failed and np.isnan(r.max_deformation)
+    # St = 1e-300: V' = -F/St overflows; the state goes non-finite
+    r = collide_many(1e-300, 1e-3)
+    assert r.status & outcome.FAILED_NONFINITE and np.isnan(r.restitution)
+
+
+def test_warning_codes():
+    # (St, eps): the start's energy (and e > 1), film closing, outside the checked range, clean
+    r = collide_many([0.1, 50.0, 1e5, 1.0], [1.0, 1e-2, 1e-3, 1e-3])
+    assert r.status[0] & outcome.WARN_START_ENERGY and r.status[0] & outcome.WARN_RESTITUTION_ABOVE_ONE
+    assert r.restitution[0] > 1
+    assert r.status[1] == outcome.WARN_FILM_CLOSES  # as lat.solve's warning (test_lat)
+    assert r.status[2] & outcome.WARN_OUTSIDE_CHECKED
+    assert r.status[3] == 0
+    assert list(r.outcome) == ["warning", "warning", "warning", "ok"]
+    assert not r.failed.any()
+
+
+def test_no_restitution_above_one_unflagged():
+    rng = np.random.default_rng(5)
+    St = np.exp(rng.uniform(math.log(0.05), math.log(1e4), 2000))
+    eps = np.exp(rng.uniform(math.log(1e-10), math.log(10.0), 2000))
+    r = collide_many(St, eps)
+    assert (r.restitution > 1).any()
+    assert not ((r.restitution > 1) & (r.status & outcome.WARN_RESTITUTION_ABOVE_ONE == 0)).any()
+
+
+def test_to_xarray():
+    r = collide_many([[1.0], [10.0]], [1e-3, 1e-2], max_steps=50)
+    ds = r.to_xarray()
+    assert ds.sizes["case"] == 4
+    for name in ("St", "eps", "ck", "restitution", "rebound", "status", "outcome"):
+        assert name in ds
+    np.testing.assert_array_equal(ds["status"].values, r.status.ravel())
+    assert list(ds["outcome"].values) == list(r.outcome.ravel())

@@ -1,11 +1,13 @@
 """Many LAT collisions at once: a compiled, parallel kernel.
 
 Each case is the collision of :func:`ehdcollide.models.lat.solve` (eqs. 10,
-21-27 of the paper; the right-hand side is :func:`~ehdcollide.models.lat.rates`,
-reused here): the state ``(A, V, y)`` with ``A = alpha``, ``V`` the approach
+21-27 of the paper; the right-hand side and its Jacobian are
+:func:`~ehdcollide.models.lat.rates` and :func:`~ehdcollide.models.lat.jacobian`,
+compiled): the state ``(A, V, y)`` with ``A = alpha``, ``V`` the approach
 velocity and ``y = ln(S + A)`` the log of the central film, started at
-``S = 1, V = 1`` and ``F_e(alpha0) = 1`` (eq. 7 with eq. 10). The work done on
-the film (``D`` in ``lat.solve``) is not needed for the outcome and is left out.
+``S = 1, V = 1`` and ``F_e(alpha0) = 1`` (eq. 7 with eq. 10;
+:mod:`ehdcollide.core.scaling`). The work done on the film (``D`` in
+``lat.solve``) is not needed for the outcome and is left out.
 
 Integrator
 ----------
@@ -13,30 +15,22 @@ The system is stiff at small ``eps``: the film relaxes the deformation at a
 rate of about ``1.5 k sqrt(A) S / ck`` (``k = 8/(9 pi^2 eps)``), 1e3 v0/S0
 and more for ``eps = 1e-5`` against a collision time of order one, and the
 Jacobian reaches 1e11 near the end of a rebound at large ``St``. An explicit
-method would be held to these rates by stability (measured on ``lat.solve``'s
-own steps: ``|lambda| dt`` up to 9), so each case is integrated with RODAS,
-the stiffly accurate, L-stable Rosenbrock method of order 4 with an embedded
-order 3 (Hairer & Wanner, *Solving ODEs II*, 2nd ed., 1996, sect. IV.7; the
-coefficient set of their code RODAS), with the analytic Jacobian
-(:func:`jacobian`) and the predictive (Gustafsson) step-size controller. The
-3x3 linear systems have a known zero and are solved in closed form.
-
-Several cases share one thread as *lanes* stepped in lockstep, each with its
-own step size; a lane that finishes takes the next case. The stages of
-different lanes are independent, which lets the processor overlap their
-latencies (exp, pow, divisions) -- about twice the throughput of one case at
-a time, measured.
+method would be held to these rates by stability, so each case is integrated
+with the RODAS Rosenbrock method of :mod:`ehdcollide.solvers.rodas` (order 4,
+L-stable, embedded order 3, analytic Jacobian, predictive step control).
+:data:`LANES` cases share one thread, stepped in lockstep by
+:func:`~ehdcollide.solvers.rodas.attempt`; a lane that finishes takes the
+next case.
 
 Tolerance
 ---------
 The local tolerance is ``rtol_case = rtol * min(1, sqrt(St / 10))``, with
 absolute floors ``rtol_case * alpha0`` for ``A`` and ``rtol_case`` for ``V``
-and ``y``.
-The scaling with ``St`` is empirical: at small ``St`` the collision is taken in
-a few long steps whose errors in ``e`` are the largest for a given local
-tolerance; tightening there costs little. With the default :data:`RTOL` the
-restitution is within a few 1e-7 of ``lat.solve(rtol=1e-10)`` for
-St in [0.5, 100] and eps in [1e-5, 0.1] (``benchmarks/bench_batch.py``).
+and ``y``. The scaling with ``St`` is empirical: at small ``St`` the
+collision is taken in a few long steps whose errors in ``e`` are the largest
+for a given local tolerance; tightening there costs little. With the default
+:data:`RTOL` the restitution is within a few 1e-7 of ``lat.solve(rtol=1e-10)``
+for St in [0.5, 100] and eps in [1e-5, 0.1] (``benchmarks/bench_batch.py``).
 
 End of a collision
 ------------------
@@ -49,12 +43,14 @@ earlier, when the separation velocity the remaining deformation can still
 give at the present ``A' < 0``, ``dV = k A^2.5 / (2.5 St |A'|)`` (the
 integral of ``F/St`` with ``A`` falling linearly), is below :data:`END_TOL`;
 ``dV`` is then added. This avoids the singular point where ``S``, ``alpha``
-and the film vanish together (see ``lat.RELAXED``).
+and the film vanish together (see ``scaling.RELAXED``).
 
 Note: ``lat.solve(...).restitution`` is never below ``rigid.REST_SPEED = 1e-6``
 when the deformation relaxes with a separating speed smaller than that (its
 rigid tail is sampled down to ``-REST_SPEED``); the restitution here is the
 speed at the end of the deformation, so the two differ by up to 1e-6 there.
+
+Outcome codes: see :func:`collide_many` and :mod:`ehdcollide.core.outcome`.
 """
 
 from __future__ import annotations
@@ -66,84 +62,42 @@ import numba
 import numpy as np
 from numba import njit, prange
 
-from ehdcollide.models.lat import DEFAULT_CK, rates
+from ehdcollide.core import outcome
+from ehdcollide.core.outcome import (
+    FAILED_NONFINITE,
+    FAILED_NOT_RELAXED,
+    FAILED_STEP_LIMIT,
+    WARN_FILM_CLOSES,
+    WARN_OUTSIDE_CHECKED,
+    WARN_RESTITUTION_ABOVE_ONE,
+    WARN_START_ENERGY,
+)
 from ehdcollide.core.result import REBOUND_THRESHOLD
+from ehdcollide.core.scaling import RELAXED, initial_deformation, stiffness
+from ehdcollide.models.closure import START_ENERGY_WARNING
+from ehdcollide.models.lat import DEFAULT_CK
+from ehdcollide.solvers import rodas, systems
+from ehdcollide.solvers.systems import LAT, NPAR, P_CK, P_K, P_ST, P_SYSTEM
 
-#: A collision also ends when ``alpha`` has relaxed to this fraction of
-#: ``alpha0`` (the end of ``lat.solve``).
-RELAXED = 1e-8
+__all__ = ["collide_many", "Collisions", "jacobian", "RTOL", "END_TOL", "MAX_STEPS", "LANES", "RELAXED"]
+
+#: :func:`ehdcollide.models.lat.jacobian`, compiled (kept under this name).
+jacobian = systems.lat_jacobian
 #: Default relative tolerance of the step-size control.
 RTOL = 5e-6
 #: A collision ends once the velocity still to be gained is below this.
 END_TOL = 1e-6
-#: Step limit per collision (accepted and rejected); reaching it is status 2.
+#: Default step limit per collision (accepted and rejected): ``FAILED_STEP_LIMIT``.
 MAX_STEPS = 100_000
 #: Cases stepped together on one thread.
 LANES = 4
-
-# RODAS (Hairer & Wanner 1996). With M = I/(h gamma) - J, stage i solves
-#   M k_i = f(y + sum_j a_ij k_j) + sum_j c_ij k_j / h,
-# the new state is y + sum_j a_6j k_j + k_6 (stiffly accurate: a_6j = a_5j + [j = 5])
-# and k_6 is the error estimate (embedded order 3).
-_GAMMA = 0.25
-_A_ROWS = (
-    (1.544, 0.0, 0.0, 0.0, 0.0),
-    (0.9466785280815826, 0.2557011698983284, 0.0, 0.0, 0.0),
-    (3.314825187068521, 2.896124015972201, 0.9986419139977817, 0.0, 0.0),
-    (1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950, 0.0),
-    (1.221224509226641, 6.019134481288629, 12.53708332932087, -0.6878860361058950, 1.0),
-)
-_C_ROWS = (
-    (-5.6688, 0.0, 0.0, 0.0, 0.0),
-    (-2.430093356833875, -0.2063599157091915, 0.0, 0.0, 0.0),
-    (-0.1073529058151375, -9.594562251023355, -20.47028614809616, 0.0, 0.0),
-    (7.496443313967647, -10.24680431464352, -33.99990352819905, 11.70890893206160, 0.0),
-    (8.083246795921522, -7.981132988064893, -31.52159432874371, 16.31930543123136, -6.058818238834054),
-)
+#: Rejections in a row with a non-finite stage before a case is ``FAILED_NONFINITE``.
+MAX_NONFINITE = 60
 
 
-@njit(cache=True)
-def _tableau():
-    """The RODAS ``a_ij`` and ``c_ij`` as (6, 5) arrays (row 0 is zero)."""
-    a = np.zeros((6, 5))
-    c = np.zeros((6, 5))
-    for i in range(5):
-        for m in range(5):
-            a[i + 1, m] = _A_ROWS[i][m]
-            c[i + 1, m] = _C_ROWS[i][m]
-    return a, c
-
-
-@njit(cache=True)
-def jacobian(A, V, y, k, ck, St):
-    """Partial derivatives of :func:`lat.rates` ``(A', V', y')`` in ``(A, V, y)``.
-
-    ``V' = -k A^1.5 / St`` depends on ``A`` alone, so its zero entries are left
-    out: returns ``(JAA, JAV, JAy, JVA, JyA, JyV, Jyy)``.
-    """
-    h = math.exp(y)
-    Ap = max(A, 0.0)
-    sA = math.sqrt(Ap)
-    F = k * Ap * sA
-    FA = 1.5 * k * sA
-    c = 1.0 - ck
-    g = h + c * A
-    den = ck * h * g + c * c * A * A
-    dy = (c * V * g - F * h * h) / den
-    num_A = c * c * V - FA * h * h
-    num_V = c * g
-    num_y = c * V * h - 2.0 * F * h * h
-    den_A = ck * h * c + 2.0 * c * c * A
-    den_y = ck * h * (g + h)
-    dy_A = (num_A - dy * den_A) / den
-    dy_V = num_V / den
-    dy_y = (num_y - dy * den_y) / den
-    return h * dy_A, 1.0 + h * dy_V, h * (dy + dy_y), -FA / St, dy_A, dy_V, dy_y
-
-
-@njit(cache=True)
-def _hermite_max(a0, a1, m0, m1, amax):
-    """Largest of ``amax`` and the cubic Hermite interpolant on [0, 1]."""
+@njit(cache=True, error_model="numpy")
+def hermite_max(a0, a1, m0, m1, amax):
+    """Largest of ``amax`` and the cubic Hermite interpolant on [0, 1] (the peak of ``A``)."""
     # p(s) = a0 + m0 s + c2 s^2 + c3 s^3 through (a0, m0) and (a1, m1)
     c2 = 3.0 * (a1 - a0) - 2.0 * m0 - m1
     c3 = 2.0 * (a0 - a1) + m0 + m1
@@ -162,181 +116,172 @@ def _hermite_max(a0, a1, m0, m1, amax):
     return amax
 
 
-# Per-lane columns of the real-valued work array.
-_K, _CK, _ST, _A0, _TMAX, _RTOL, _T, _DT, _DTACC, _ERRACC, _AMAX, _NCOL = range(12)
+# Per-lane columns of the real-valued bookkeeping array.
+_A0, _TMAX, _T, _DTACC, _ERRACC, _AMAX, _NCOL = range(7)
+# ... and of the integer one.
+_CASE, _TRIED, _ACCEPTED, _REJECTED, _NAN, _NINT = range(6)
 
 
-@njit(cache=True)
-def _start(j, i, St, eps, ck, rtol, par, Y, F, ints):
-    """Load case ``i`` into lane ``j``."""
-    k = 8.0 / (9.0 * math.pi**2 * eps[i])  # lat.stiffness
-    A0 = k ** (-2.0 / 3.0)  # lat.initial_deformation
-    par[j, _K] = k
-    par[j, _CK] = ck[i]
-    par[j, _ST] = St[i]
+@njit(cache=True, error_model="numpy")
+def _start(j, i, St, eps, ck, t_max, rtol, P, X, F, DT, FLOOR, RT, par, ints):
+    """Load case ``i`` into lane ``j``: the paper's start."""
+    k = stiffness(eps[i])
+    A0 = initial_deformation(eps[i])
+    P[j, P_SYSTEM], P[j, P_K], P[j, P_CK], P[j, P_ST] = LAT, k, ck[i], St[i]
+    P[j, systems.P_SSW] = 0.0
+    P[j, systems.P_W] = 0.0
+    RT[j] = rtol * min(1.0, math.sqrt(St[i] / 10.0))
+    FLOOR[j, 0], FLOOR[j, 1], FLOOR[j, 2] = A0, 1.0, 1.0
+    DT[j] = 1e-3 * min(1.0, St[i])
     par[j, _A0] = A0
-    par[j, _TMAX] = 1e3 * (1.0 + 1.0 / St[i])  # as lat.solve
-    par[j, _RTOL] = rtol * min(1.0, math.sqrt(St[i] / 10.0))
+    par[j, _TMAX] = t_max[i]
     par[j, _T] = 0.0
-    par[j, _DT] = 1e-3 * min(1.0, St[i])
-    par[j, _DTACC] = par[j, _DT]
+    par[j, _DTACC] = DT[j]
     par[j, _ERRACC] = 1.0
     par[j, _AMAX] = A0
-    Y[j, 0], Y[j, 1], Y[j, 2] = A0, 1.0, math.log1p(A0)
-    F[j, 0], F[j, 1], F[j, 2], _ = rates(A0, 1.0, Y[j, 2], k, ck[i], St[i])
-    ints[j, 0] = i  # case
-    ints[j, 1] = 0  # attempted steps
-    ints[j, 2] = 0  # accepted steps
-    ints[j, 3] = 0  # last step rejected
+    X[j, 0], X[j, 1], X[j, 2] = A0, 1.0, math.log1p(A0)
+    F[j, 0], F[j, 1], F[j, 2] = systems.rates(P, j, X[j, 0], X[j, 1], X[j, 2])
+    ints[j, :] = 0
+    ints[j, _CASE] = i
 
 
-@njit(cache=True)
-def _run(St, eps, ck, rtol, lo, hi, e, amax, steps, status):
+@njit(cache=True, error_model="numpy")
+def _run(St, eps, ck, t_max, rtol, max_steps, lo, hi, e, amax, steps, status):
     """Integrate cases ``lo <= i < hi`` on this thread, :data:`LANES` at a time."""
     L = LANES
-    _A, _C = _tableau()
-    par = np.empty((L, _NCOL))
-    Y = np.empty((L, 3))  # state (A, V, y)
+    a, c = rodas.tableau()
+    # work arrays allocated here (not returned by a function): the compiler then
+    # knows they do not alias, which the inlined attempt() needs for its speed
+    K = np.empty((L, 6, 3))
+    Minv = np.empty((L, 10))
+    XN = np.empty((L, 3))
+    ERR = np.empty(L)
+    P = np.zeros((L, NPAR))
+    X = np.empty((L, 3))  # state (A, V, y)
     F = np.empty((L, 3))  # its rates
-    K = np.empty((L, 6, 3))  # stage increments
-    M = np.empty((L, 9))  # linear-system coefficients
-    ints = np.zeros((L, 4), dtype=np.int64)
+    DT = np.empty(L)
+    FLOOR = np.empty((L, 3))
+    RT = np.empty(L)
+    par = np.empty((L, _NCOL))
+    ints = np.zeros((L, _NINT), dtype=np.int64)
     active = np.zeros(L, dtype=np.bool_)
     nxt = lo
     for j in range(L):
         if nxt < hi:
-            _start(j, nxt, St, eps, ck, rtol, par, Y, F, ints)
+            _start(j, nxt, St, eps, ck, t_max, rtol, P, X, F, DT, FLOOR, RT, par, ints)
             active[j] = True
             nxt += 1
     n_active = active.sum()
     while n_active > 0:
-        # Jacobian and the closed-form solution of (I/(dt gamma) - J) x = r:
-        # J[V, V] = J[V, y] = 0, so x_V = (r_V + JVA x_A)/fac and (x_A, x_y)
-        # solve a 2x2 system.
+        rodas.attempt(active, P, X, F, DT, FLOOR, RT, a, c, K, Minv, XN, ERR)
         for j in range(L):
             if not active[j]:
                 continue
-            JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(
-                Y[j, 0], Y[j, 1], Y[j, 2], par[j, _K], par[j, _CK], par[j, _ST])
-            fac = 1.0 / (par[j, _DT] * _GAMMA)
-            ifac = 1.0 / fac
-            p = fac - JAA - JAV * JVA * ifac
-            q = -JAy
-            s = -JyA - JyV * JVA * ifac
-            u = fac - Jyy
-            idet = 1.0 / (p * u - q * s)
-            M[j, 0], M[j, 1], M[j, 2], M[j, 3] = u * idet, -q * idet, -s * idet, p * idet
-            M[j, 4], M[j, 5], M[j, 6] = JAV * ifac, JyV * ifac, JVA * ifac
-            M[j, 7], M[j, 8] = ifac, 1.0 / par[j, _DT]
-        for i in range(6):
-            for j in range(L):
-                if not active[j]:
-                    continue
-                a0, a1, a2 = Y[j, 0], Y[j, 1], Y[j, 2]
-                c0 = c1 = c2 = 0.0
-                for m in range(i):
-                    a0 += _A[i, m] * K[j, m, 0]
-                    a1 += _A[i, m] * K[j, m, 1]
-                    a2 += _A[i, m] * K[j, m, 2]
-                    c0 += _C[i, m] * K[j, m, 0]
-                    c1 += _C[i, m] * K[j, m, 1]
-                    c2 += _C[i, m] * K[j, m, 2]
-                if i == 0:
-                    g0, g1, g2 = F[j, 0], F[j, 1], F[j, 2]
-                else:
-                    g0, g1, g2, _ = rates(a0, a1, a2, par[j, _K], par[j, _CK], par[j, _ST])
-                hinv = M[j, 8]
-                r0 = g0 + hinv * c0
-                r1 = g1 + hinv * c1
-                r2 = g2 + hinv * c2
-                bA = r0 + M[j, 4] * r1
-                by = r2 + M[j, 5] * r1
-                xA = M[j, 0] * bA + M[j, 1] * by
-                K[j, i, 0] = xA
-                K[j, i, 1] = M[j, 7] * r1 + M[j, 6] * xA
-                K[j, i, 2] = M[j, 2] * bA + M[j, 3] * by
-        for j in range(L):
-            if not active[j]:
-                continue
-            ints[j, 1] += 1
-            A, V, y = Y[j, 0], Y[j, 1], Y[j, 2]
-            An, Vn, yn = A + K[j, 5, 0], V + K[j, 5, 1], y + K[j, 5, 2]
-            for m in range(5):
-                An += _A[5, m] * K[j, m, 0]
-                Vn += _A[5, m] * K[j, m, 1]
-                yn += _A[5, m] * K[j, m, 2]
-            rt = par[j, _RTOL]
-            eA = K[j, 5, 0] / (rt * (par[j, _A0] + max(abs(A), abs(An))))
-            eV = K[j, 5, 1] / (rt * (1.0 + max(abs(V), abs(Vn))))
-            ey = K[j, 5, 2] / (rt * (1.0 + max(abs(y), abs(yn))))
-            err = math.sqrt((eA * eA + eV * eV + ey * ey) / 3.0)
-            dt = par[j, _DT]
-            done = -1
+            ints[j, _TRIED] += 1
+            err = ERR[j]
+            dt = DT[j]
+            code = -1
             if not err <= 1.0:  # rejected, or NaN
-                par[j, _DT] = dt * (0.25 if err != err else max(0.2, 0.9 / math.sqrt(math.sqrt(err))))
-                ints[j, 3] = 1
+                DT[j] = rodas.retry_step(dt, err)
+                ints[j, _REJECTED] = 1
+                ints[j, _NAN] = ints[j, _NAN] + 1 if err != err else 0
+                if ints[j, _NAN] >= MAX_NONFINITE:
+                    code = FAILED_NONFINITE
             else:
-                ints[j, 2] += 1
-                k, ckj, Stj = par[j, _K], par[j, _CK], par[j, _ST]
-                fA, fV, fy, _ = rates(An, Vn, yn, k, ckj, Stj)
+                ints[j, _ACCEPTED] += 1
+                ints[j, _NAN] = 0
+                A = X[j, 0]
+                An, Vn, yn = XN[j, 0], XN[j, 1], XN[j, 2]
+                fA, fV, fy = systems.rates(P, j, An, Vn, yn)
                 if F[j, 0] > 0.0 and fA <= 0.0:  # the deformation peaks in this step
-                    par[j, _AMAX] = _hermite_max(A, An, dt * F[j, 0], dt * fA, par[j, _AMAX])
+                    par[j, _AMAX] = hermite_max(A, An, dt * F[j, 0], dt * fA, par[j, _AMAX])
                 par[j, _AMAX] = max(par[j, _AMAX], An)
-                Y[j, 0], Y[j, 1], Y[j, 2] = An, Vn, yn
+                X[j, 0], X[j, 1], X[j, 2] = An, Vn, yn
                 F[j, 0], F[j, 1], F[j, 2] = fA, fV, fy
                 par[j, _T] += dt
-                if An <= RELAXED * par[j, _A0]:
-                    done = 0
+                k, Stj = P[j, P_K], P[j, P_ST]
+                if not (math.isfinite(An) and math.isfinite(Vn) and math.isfinite(yn)
+                        and math.isfinite(fA) and math.isfinite(fy)):
+                    code = FAILED_NONFINITE
+                elif An <= RELAXED * par[j, _A0]:
+                    code = 0
                 elif Vn < 0.0 and fA < 0.0:
                     rest = k * An * An * math.sqrt(An) / (2.5 * Stj * -fA)
                     if rest < END_TOL:
-                        Y[j, 1] = Vn - rest
-                        done = 0
-                if done < 0 and par[j, _T] >= par[j, _TMAX]:
-                    done = 1
-                # predictive controller (Gustafsson), as in Hairer & Wanner's codes
-                ee = max(err, 1e-10)
-                grow = min(6.0, 0.9 / math.sqrt(math.sqrt(ee)))
-                if ints[j, 2] > 1:
-                    g2 = (dt / par[j, _DTACC]) * 0.9 * math.sqrt(math.sqrt(par[j, _ERRACC] / (ee * ee)))
-                    grow = min(grow, max(0.2, min(6.0, g2)))
-                if ints[j, 3]:
-                    grow = min(grow, 1.0)
+                        X[j, 1] = Vn - rest
+                        code = 0
+                if code == 0 and math.exp(yn) - An <= 0.0:
+                    code = WARN_FILM_CLOSES  # S = h - A <= 0 at the end (see collide_many)
+                if code < 0 and par[j, _T] >= par[j, _TMAX]:
+                    code = FAILED_NOT_RELAXED
+                DT[j], par[j, _ERRACC] = rodas.next_step(
+                    dt, err, par[j, _DTACC], par[j, _ERRACC], ints[j, _ACCEPTED] > 1, ints[j, _REJECTED] == 1)
                 par[j, _DTACC] = dt
-                par[j, _ERRACC] = max(1e-2, err)
-                par[j, _DT] = dt * max(0.2, grow)
-                ints[j, 3] = 0
-            if done < 0 and ints[j, 1] >= MAX_STEPS:
-                done = 2
-            if done >= 0:
-                c = ints[j, 0]
-                e[c] = max(0.0, -Y[j, 1])
-                amax[c] = par[j, _AMAX]
-                steps[c] = ints[j, 1]
-                status[c] = done
+                ints[j, _REJECTED] = 0
+            if code < 0 and ints[j, _TRIED] >= max_steps:
+                code = FAILED_STEP_LIMIT
+            if code >= 0:
+                i = ints[j, _CASE]
+                e[i] = max(0.0, -X[j, 1])
+                amax[i] = par[j, _AMAX]
+                steps[i] = ints[j, _TRIED]
+                status[i] = code
                 if nxt < hi:
-                    _start(j, nxt, St, eps, ck, rtol, par, Y, F, ints)
+                    _start(j, nxt, St, eps, ck, t_max, rtol, P, X, F, DT, FLOOR, RT, par, ints)
                     nxt += 1
                 else:
                     active[j] = False
                     n_active -= 1
 
 
-@njit(parallel=True, cache=True)
-def _kernel(St, eps, ck, rtol, nchunks, e, amax, steps, status):
+@njit(parallel=True, cache=True, error_model="numpy")
+def _kernel(St, eps, ck, t_max, rtol, max_steps, nchunks, e, amax, steps, status):
     n = St.shape[0]
     for c in prange(nchunks):
-        _run(St, eps, ck, rtol, c * n // nchunks, (c + 1) * n // nchunks, e, amax, steps, status)
+        _run(St, eps, ck, t_max, rtol, max_steps, c * n // nchunks, (c + 1) * n // nchunks,
+             e, amax, steps, status)
 
 
 class Collisions(NamedTuple):
-    """Result of :func:`collide_many`: arrays of the broadcast input shape."""
+    """Result of :func:`collide_many`: arrays of the broadcast input shape.
 
-    restitution: np.ndarray  #: largest separating velocity over v0
-    rebound: np.ndarray  #: restitution > REBOUND_THRESHOLD
-    max_deformation: np.ndarray | None  #: largest alpha / S0 (when asked for)
+    ``status`` holds the bit flags of :mod:`ehdcollide.core.outcome` per case
+    (see :func:`collide_many`); :attr:`failed` and :attr:`outcome` read them.
+    """
+
+    restitution: np.ndarray  #: largest separating velocity over v0 (NaN: failed)
+    rebound: np.ndarray  #: restitution > REBOUND_THRESHOLD (False: failed)
+    max_deformation: np.ndarray | None  #: largest alpha / S0 (when asked for; NaN: failed)
     steps: np.ndarray  #: integration steps tried (accepted and rejected)
-    status: np.ndarray  #: 0 relaxed, 1 not relaxed by t_max, 2 step limit
+    status: np.ndarray  #: outcome codes (bit flags of core.outcome), 0 clean
+    St: np.ndarray | None = None  #: the cases' Stokes numbers (broadcast)
+    eps: np.ndarray | None = None  #: the cases' elasticity parameters
+    ck: np.ndarray | None = None  #: the cases' ck
+
+    @property
+    def failed(self) -> np.ndarray:
+        """Boolean mask of the cases with a ``FAILED_*`` bit (no result)."""
+        return outcome.is_failed(self.status)
+
+    @property
+    def outcome(self) -> np.ndarray:
+        """``"ok"``, ``"warning"`` or ``"failed"`` per case (:func:`ehdcollide.core.outcome.words`)."""
+        return outcome.words(self.status)
+
+    def to_xarray(self):
+        """One :class:`xarray.Dataset` over the cases (dimension ``case``, flattened).
+
+        Variables: St, eps, ck, restitution, rebound, status, outcome (and
+        max_deformation when computed, steps).
+        """
+        import xarray as xr
+
+        data = {name: getattr(self, name) for name in ("St", "eps", "ck", "restitution", "rebound",
+                                                        "max_deformation", "steps", "status")}
+        data["outcome"] = self.outcome.astype(str)
+        ds = xr.Dataset({name: ("case", np.ravel(v)) for name, v in data.items() if v is not None})
+        ds["status"].attrs["flags"] = "; ".join(f"{b}: {s}" for b, s in outcome.CODES.items())
+        return ds
 
 
 def _check(name, x):
@@ -348,7 +293,29 @@ def _check(name, x):
     return x
 
 
-def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) -> Collisions:
+def warnings_of(St, eps, restitution):
+    """The ``WARN_*`` codes that do not need the integration, per case (int array).
+
+    ``WARN_START_ENERGY``: the start's elastic energy ``(2/5) k alpha0^(5/2)``
+    (eq. 10 integrated) exceeds ``START_ENERGY_WARNING * St/2`` (as
+    :func:`ehdcollide.models.closure.integrate`); ``WARN_RESTITUTION_ABOVE_ONE``:
+    ``e > 1``; ``WARN_OUTSIDE_CHECKED``: outside ``registry.get("lat").checked``.
+    """
+    from ehdcollide.models import registry
+
+    St, eps, restitution = np.broadcast_arrays(St, eps, restitution)
+    code = np.zeros(St.shape, dtype=np.int64)
+    with np.errstate(over="ignore"):
+        We0 = 0.4 * stiffness(eps) * initial_deformation(eps) ** 2.5
+    code[We0 > START_ENERGY_WARNING * St / 2] |= WARN_START_ENERGY
+    code[restitution > 1.0] |= WARN_RESTITUTION_ABOVE_ONE
+    (s0, s1), (e0, e1) = registry.get("lat").checked
+    code[~((St >= s0) & (St <= s1) & (eps >= e0) & (eps <= e1))] |= WARN_OUTSIDE_CHECKED
+    return code
+
+
+def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL,
+                 max_steps=MAX_STEPS, t_max=None) -> Collisions:
     """Restitution of many LAT collisions (the model of ``lat.solve``).
 
     Parameters
@@ -361,13 +328,44 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
         Also return the largest deformation ``alpha / S0``.
     rtol : float
         Relative tolerance of the integration (default :data:`RTOL`).
+    max_steps : int
+        Step limit per case, accepted and rejected (default :data:`MAX_STEPS`).
+    t_max : float, optional
+        Time bound in ``S0/v0`` (default ``1e3 (1 + 1/St)`` per case, as ``lat.solve``).
 
     Returns
     -------
     Collisions
         ``restitution`` (float), ``rebound`` (bool, restitution >
-        :data:`~ehdcollide.trajectory.REBOUND_THRESHOLD`), ``max_deformation``
-        (float, or ``None``), ``steps`` and ``status`` (int; 0 is normal).
+        :data:`~ehdcollide.core.result.REBOUND_THRESHOLD`), ``max_deformation``
+        (float, or ``None``), ``steps`` and ``status`` (int), and the inputs
+        ``St``, ``eps``, ``ck`` (broadcast). ``status`` is a sum of the bit
+        flags of :mod:`ehdcollide.core.outcome` (0: a clean result):
+
+        ``WARN_START_ENERGY`` (1)
+            the paper's start stores elastic energy ``0.4 k alpha0^2.5`` above
+            ``0.1 St/2`` (eq. 10; as ``lat.solve``'s warning): the outcome
+            reflects that start;
+        ``WARN_RESTITUTION_ABOVE_ONE`` (2)
+            ``e > 1``: energy stored by the start, not a physical rebound;
+        ``WARN_FILM_CLOSES`` (4)
+            the film closes with the deformation, ``S = h - alpha <= 0`` at the
+            end. Every case ``lat.solve`` flags is flagged; as the end here can
+            come earlier (:data:`END_TOL`), while ``S`` still grows, some cases
+            are flagged that ``lat.solve`` sees reopen (9 of 120 random cases
+            over the whole range, measured);
+        ``WARN_OUTSIDE_CHECKED`` (8)
+            ``(St, eps)`` outside ``registry.get("lat").checked``;
+        ``FAILED_NOT_RELAXED`` (256)
+            the deformation had not relaxed by ``t_max``;
+        ``FAILED_STEP_LIMIT`` (512)
+            ``max_steps`` reached;
+        ``FAILED_NONFINITE`` (1024)
+            the integration produced a non-finite state.
+
+        A failed case has ``restitution`` (and ``max_deformation``) NaN and
+        ``rebound`` False; :attr:`Collisions.failed` is the mask and
+        :attr:`Collisions.outcome` the words ``"ok"``, ``"warning"``, ``"failed"``.
 
     Threads: numba's (``numba.set_num_threads``).
     """
@@ -378,9 +376,14 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
         raise ValueError("ck must satisfy 0 < ck <= 0.5")
     if not (math.isfinite(rtol) and 0.0 < rtol <= 1e-3):
         raise ValueError("rtol must be in (0, 1e-3]")
+    if int(max_steps) != max_steps or max_steps < 1:
+        raise ValueError("max_steps must be an integer >= 1")
+    if t_max is not None and not (math.isfinite(t_max) and t_max > 0.0):
+        raise ValueError("t_max must be finite and > 0")
     St, eps, ck = np.broadcast_arrays(St, eps, ck)
     shape = St.shape
     St, eps, ck = (np.array(a, dtype=np.float64).ravel() for a in (St, eps, ck))  # writeable copies
+    tm = 1e3 * (1.0 + 1.0 / St) if t_max is None else np.full(St.size, float(t_max))
     n = St.size
     e = np.empty(n)
     amax = np.empty(n)
@@ -389,7 +392,11 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
     if n:
         # chunks of cases for the threads; each chunk is run LANES at a time
         nchunks = min(n, max(1, n // (4 * LANES)), 16 * numba.get_num_threads())
-        _kernel(St, eps, ck, float(rtol), nchunks, e, amax, steps, status)
+        _kernel(St, eps, ck, tm, float(rtol), int(max_steps), nchunks, e, amax, steps, status)
+    failed = outcome.is_failed(status)
+    status |= warnings_of(St, eps, np.where(failed, np.nan, e))
+    e[failed] = np.nan
+    amax[failed] = np.nan
     e = e.reshape(shape)
     return Collisions(
         restitution=e,
@@ -397,4 +404,5 @@ def collide_many(St, eps, ck=DEFAULT_CK, *, max_deformation=False, rtol=RTOL) ->
         max_deformation=amax.reshape(shape) if max_deformation else None,
         steps=steps.reshape(shape),
         status=status.reshape(shape),
+        St=St.reshape(shape), eps=eps.reshape(shape), ck=ck.reshape(shape),
     )

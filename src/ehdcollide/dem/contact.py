@@ -54,7 +54,7 @@ Time stepping
 Inside a DEM step each pair is integrated as a two-body problem with the
 reduced mass ``m*`` and the velocity the DEM code passes at the start of the
 step (operator splitting: the other forces on the bodies are the DEM code's),
-with the RODAS Rosenbrock method of :mod:`ehdcollide.batch` and an adaptive
+with the RODAS Rosenbrock method of :mod:`ehdcollide.solvers.rodas` and an adaptive
 sub-step that is kept between DEM steps. The force returned is the mean over
 the step, ``m* (v_start - v_end) / dt``: for an isolated pair a DEM code that
 updates ``v += -F dt / m*`` reproduces the integrated collision for any
@@ -76,10 +76,13 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
-from ehdcollide.dem.batch import END_TOL, RELAXED, _tableau, jacobian
-from ehdcollide.models.lat import DEFAULT_CK, rates
+from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
+from ehdcollide.dem.batch import END_TOL
+from ehdcollide.models.lat import DEFAULT_CK
+from ehdcollide.solvers import rodas, systems
+from ehdcollide.solvers.systems import NPAR, P_CK, P_K, P_SSW, P_ST, P_SYSTEM, P_W
 
-OUT, LAT, RIGID = 0, 1, 2
+OUT, LAT, RIGID = 0, systems.LAT, systems.RIGID
 
 #: Relative tolerance of the sub-steps.
 RTOL = 1e-6
@@ -89,175 +92,82 @@ RAMP = 0.02
 MAX_SUBSTEPS = 10_000
 
 
-@njit(cache=True)
-def _ramp(S, w):
-    """``(phi, dphi/dS)``: the force's onset over the outer ``w`` of the range.
-
-    ``phi = 1`` for ``S <= 1 - w``, a smoothstep down to ``phi = 0`` at the
-    cut-off ``S = 1`` (``S`` in units of ``S_c``); ``w = 0`` turns it off.
-    """
-    if w <= 0.0 or S <= 1.0 - w:
-        return 1.0, 0.0
-    if S >= 1.0:
-        return 0.0, 0.0
-    u = (S - (1.0 - w)) / w
-    return 1.0 - u * u * (3.0 - 2.0 * u), -6.0 * u * (1.0 - u) / w
-
-
-@njit(cache=True)
-def _f(phase, x0, x1, x2, k, ck, St, ssw, w):
-    """Rates of ``(A, V, y)`` (LAT) or ``(ln S, V, -)`` (RIGID), dimensionless."""
-    if phase == LAT:
-        dA, dV, dy, _ = rates(x0, x1, x2, k, ck, St)
-        phi, _ = _ramp(math.exp(x2) - x0, w)
-        return dA, phi * dV, dy
-    iS = math.exp(-x0)
-    phi, _ = _ramp(1.0 / iS, w)
-    F = x1 * iS * (1.0 - ssw * iS)  # eq. (7) with the onset factor
-    return -x1 * iS, -phi * F / St, 0.0
-
-
-@njit(cache=True)
-def _jac(phase, x0, x1, x2, k, ck, St, ssw, w, J):
-    if phase == LAT:
-        JAA, JAV, JAy, JVA, JyA, JyV, Jyy = jacobian(x0, x1, x2, k, ck, St)
-        h = math.exp(x2)
-        phi, dphi = _ramp(h - x0, w)
-        dV = -k * max(x0, 0.0) ** 1.5 / St  # the unramped dV/dT of rates()
-        J[0, 0], J[0, 1], J[0, 2] = JAA, JAV, JAy
-        J[1, 0], J[1, 1], J[1, 2] = phi * JVA - dV * dphi, 0.0, dV * dphi * h  # S = h - A
-        J[2, 0], J[2, 1], J[2, 2] = JyA, JyV, Jyy
-        return
-    iS = math.exp(-x0)
-    phi, dphi = _ramp(1.0 / iS, w)
-    F = x1 * iS * (1.0 - ssw * iS)
-    J[:, :] = 0.0
-    J[0, 0], J[0, 1] = x1 * iS, -iS
-    J[1, 0] = -(phi * x1 * (-iS + 2.0 * ssw * iS * iS) + F * dphi / iS) / St  # dS/dx0 = S
-    J[1, 1] = -phi * (iS - ssw * iS * iS) / St
-
-
-@njit(cache=True)
-def _lu3(M, piv):
-    """In-place LU factorisation with partial pivoting of a 3x3 matrix."""
-    for c in range(3):
-        p = c
-        for r in range(c + 1, 3):
-            if abs(M[r, c]) > abs(M[p, c]):
-                p = r
-        piv[c] = p
-        if p != c:
-            for j in range(3):
-                M[c, j], M[p, j] = M[p, j], M[c, j]
-        for r in range(c + 1, 3):
-            M[r, c] /= M[c, c]
-            for j in range(c + 1, 3):
-                M[r, j] -= M[r, c] * M[c, j]
-
-
-@njit(cache=True)
-def _solve3(M, piv, b):
-    for c in range(3):
-        p = piv[c]
-        if p != c:
-            b[c], b[p] = b[p], b[c]
-        for r in range(c + 1, 3):
-            b[r] -= M[r, c] * b[c]
-    for c in range(2, -1, -1):
-        for j in range(c + 1, 3):
-            b[c] -= M[c, j] * b[j]
-        b[c] /= M[c, c]
-
-
-@njit(cache=True)
-def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, Aref, rtol, a, c):
+@njit(cache=True, error_model="numpy")
+def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, Aref, rtol):
     """Advance ``x`` (in place) over dimensionless time ``T`` in ``phase``.
 
-    Stops early when the deformation has relaxed (LAT; event 1) or the pair
-    has left the range ``S >= 1`` (RIGID; event 2). Returns
-    ``(time advanced, event, next sub-step, sub-steps)``.
+    The RODAS core (:func:`ehdcollide.solvers.rodas.attempt`, one lane) on the
+    system ``phase`` of :mod:`ehdcollide.solvers.systems`. Stops early when the
+    deformation has relaxed (LAT; event 1) or the pair has left the range
+    ``S >= 1`` (RIGID; event 2). Returns ``(time advanced, event, next
+    sub-step, sub-steps)``.
     """
-    J = np.empty((3, 3))
-    M = np.empty((3, 3))
-    piv = np.empty(3, dtype=np.int64)
-    K = np.empty((6, 3))
-    b = np.empty(3)
-    g = np.empty(3)
-    xn = np.empty(3)
-    f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
+    a, c = rodas.tableau()
+    K = np.empty((1, 6, 3))
+    Minv = np.empty((1, 10))
+    XN = np.empty((1, 3))
+    ERR = np.empty(1)
+    P = np.empty((1, NPAR))
+    X = np.empty((1, 3))
+    F = np.empty((1, 3))
+    DT = np.empty(1)
+    FLOOR = np.empty((1, 3))
+    RT = np.empty(1)
+    active = np.ones(1, dtype=np.bool_)
+    P[0, P_SYSTEM], P[0, P_K], P[0, P_CK], P[0, P_ST] = phase, k, ck, St
+    P[0, P_SSW], P[0, P_W] = ssw, w
+    FLOOR[0, 0] = Aref if phase == LAT else 1.0
+    FLOOR[0, 1], FLOOR[0, 2] = 1.0, 1.0
+    RT[0] = rtol
+    X[0, 0], X[0, 1], X[0, 2] = x[0], x[1], x[2]
+    F[0, 0], F[0, 1], F[0, 2] = systems.rates(P, 0, x[0], x[1], x[2])
     t = 0.0
     n = 0
+    accepted = 0
     rejected = False
-    scale0 = Aref if phase == LAT else 0.0
+    dt_prev, err_prev = hsub, 1.0
     while n < MAX_SUBSTEPS:
         n += 1
         last = hsub >= T - t
         dt = T - t if last else hsub
-        _jac(phase, x[0], x[1], x[2], k, ck, St, ssw, w, J)
-        fac = 1.0 / (dt * 0.25)
-        for i in range(3):
-            for j in range(3):
-                M[i, j] = -J[i, j]
-            M[i, i] += fac
-        _lu3(M, piv)
-        for i in range(6):
-            for q in range(3):
-                g[q] = x[q]
-                b[q] = 0.0
-            for m in range(i):
-                for q in range(3):
-                    g[q] += a[i, m] * K[m, q]
-                    b[q] += c[i, m] * K[m, q]
-            if i == 0:
-                r0, r1, r2 = f0, f1, f2
-            else:
-                r0, r1, r2 = _f(phase, g[0], g[1], g[2], k, ck, St, ssw, w)
-            b[0] = r0 + b[0] / dt
-            b[1] = r1 + b[1] / dt
-            b[2] = r2 + b[2] / dt
-            _solve3(M, piv, b)
-            for q in range(3):
-                K[i, q] = b[q]
-        for q in range(3):
-            xn[q] = g[q] + K[5, q]
-        e0 = K[5, 0] / (rtol * (scale0 + max(abs(x[0]), abs(xn[0]))) + (rtol if phase == RIGID else 0.0))
-        e1 = K[5, 1] / (rtol * (1.0 + max(abs(x[1]), abs(xn[1]))))
-        e2 = K[5, 2] / (rtol * (1.0 + max(abs(x[2]), abs(xn[2]))))
-        err = math.sqrt((e0 * e0 + e1 * e1 + e2 * e2) / 3.0)
+        DT[0] = dt
+        rodas.attempt(active, P, X, F, DT, FLOOR, RT, a, c, K, Minv, XN, ERR)
+        err = ERR[0]
         if not err <= 1.0:
-            hsub = dt * (0.25 if err != err else max(0.2, 0.9 / math.sqrt(math.sqrt(err))))
+            hsub = rodas.retry_step(dt, err)
             rejected = True
             continue
-        x[0], x[1], x[2] = xn[0], xn[1], xn[2]
-        f0, f1, f2 = _f(phase, x[0], x[1], x[2], k, ck, St, ssw, w)
+        accepted += 1
+        X[0, 0], X[0, 1], X[0, 2] = XN[0, 0], XN[0, 1], XN[0, 2]
+        f0, f1, f2 = systems.rates(P, 0, X[0, 0], X[0, 1], X[0, 2])
+        F[0, 0], F[0, 1], F[0, 2] = f0, f1, f2
         t += dt
-        grow = min(5.0, 0.9 / math.sqrt(math.sqrt(max(err, 1e-10))))
-        if rejected:
-            grow = min(grow, 1.0)
-        rejected = False
         if not last:  # keep the controller's step, not a shortened final one
-            hsub = dt * max(0.2, grow)
+            hsub, err_prev = rodas.next_step(dt, err, dt_prev, err_prev, accepted > 1, rejected)
+            dt_prev = dt
+        rejected = False
         event = 0
         if phase == LAT and f0 < 0.0:
-            A = max(x[0], 0.0)
+            A = max(X[0, 0], 0.0)
             if A <= RELAXED * Aref:
                 event = 1
-            elif x[1] < 0.0:
+            elif X[0, 1] < 0.0:
                 rest = k * A * A * math.sqrt(A) / (2.5 * St * -f0)
                 if rest < END_TOL:
-                    x[1] -= rest  # the velocity the remaining deformation gives
+                    X[0, 1] -= rest  # the velocity the remaining deformation gives
                     event = 1
-        elif phase == RIGID and x[0] >= 0.0:
+        elif phase == RIGID and X[0, 0] >= 0.0:
             event = 2
         if event or last:
+            x[0], x[1], x[2] = X[0, 0], X[0, 1], X[0, 2]
             return t, event, hsub, n
+    x[0], x[1], x[2] = X[0, 0], X[0, 1], X[0, 2]
     return t, -1, hsub, n
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol):
     """One pair over one DEM step (SI). Returns the new state and the mean force."""
-    a, c = _tableau()
     x = np.empty(3)
     V = v  # m/s, approach velocity
     t_left = dt
@@ -272,10 +182,10 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
         v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
         hsub = 1e-3 * Sc / v0 * min(1.0, m * v0 / (6.0 * math.pi * eta * R * R))
     t0 = Sc / v0
-    St = m * v0 / (6.0 * math.pi * eta * R * R)  # eq. (28)
-    eps = 4.0 * eta * v0 * R**1.5 / (math.pi * E * Sc**2.5)  # eq. (29)
-    k = 8.0 / (9.0 * math.pi**2 * eps)  # F_e = k alpha^1.5, dimensionless (eq. 10)
-    Aref = k ** (-2.0 / 3.0)
+    St = stokes(m, v0, eta, R)  # eq. (28)
+    eps = elasticity(eta, v0, R, E, Sc)  # eq. (29)
+    k = stiffness(eps)  # F_e = k alpha^1.5, dimensionless (eq. 10)
+    Aref = initial_deformation(eps)
     if phase == OUT:
         if v > 0.0:
             phase = LAT
@@ -297,7 +207,7 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
         else:
             x[0], x[1], x[2] = math.log(h / Sc), V / v0, 0.0
         used, event, hs, n = _integrate(
-            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, Aref, rtol, a, c)
+            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, Aref, rtol)
         subs += n
         hsub = hs * t0
         t_left -= used * t0
@@ -324,7 +234,7 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
     return phase, h, A, v0, ssw, hsub, force, subs
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol, force, subs):
     for i in prange(phase.shape[0]):
         (phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], force[i], subs[i]) = _pair_step(
@@ -362,9 +272,12 @@ class PairState:
 
 
 def _positive(name, x, allow_inf=False):
+    """``x`` as a float if it is a finite positive number (``inf`` allowed with ``allow_inf``:
+    a wall), else a ValueError; the test of ``io.params.positive``."""
     x = float(x)
-    if not (x > 0.0 and (allow_inf or math.isfinite(x))) or math.isnan(x):
-        raise ValueError(f"{name} must be {'> 0' if allow_inf else 'finite and > 0'}, got {x}")
+    if not (x > 0.0 and (math.isfinite(x) or (allow_inf and x == math.inf))):
+        raise ValueError(f"{name} must be a {'positive number or inf' if allow_inf else 'finite positive number'}"
+                         f", got {x!r}")
     return x
 
 
@@ -406,8 +319,8 @@ class ContactLaw:
         E1 = _positive("E1", E1)
         E2 = _positive("E2", E2, allow_inf=True)
         for name, nu in (("nu1", nu1), ("nu2", nu2)):
-            if not -1.0 < float(nu) < 0.5 + 1e-12:
-                raise ValueError(f"{name} must be in (-1, 0.5], got {nu}")
+            if not (math.isfinite(float(nu)) and -1.0 < float(nu) < 0.5):  # as io/params.py
+                raise ValueError(f"{name} (Poisson ratio) must lie in (-1, 0.5), got {nu}")
         masses = []
         for name, mi, rho, Ri in (("1", m1, rho1, R1), ("2", m2, rho2, R2)):
             if mi is None:
@@ -457,13 +370,16 @@ class ContactLaw:
         """State of ``n`` pairs out of range (``gap``: initial gaps, m)."""
         return PairState.empty(n, gap)
 
-    def step(self, state: PairState, gap, v, dt):
+    def step(self, state: PairState, gap, v, dt, *, return_info=False):
         """Advance the pairs over ``dt`` (s); return the mean normal forces (N).
 
         ``gap`` (m): surface gaps from the DEM positions at the start of the
         step (read only for pairs out of range); ``v`` (m/s): approach
         velocities ``-dS/dt`` at the start of the step. A positive force pushes
-        the bodies apart. Updates ``state`` in place.
+        the bodies apart. Updates ``state`` in place. With ``return_info``
+        returns ``(force, {"substeps": ...})``, the RODAS sub-steps per pair of
+        this call (also kept, for existing scripts, as ``last_substeps``; that
+        attribute is shared by all callers of this law).
         """
         n = state.phase.shape[0]
         gap = np.ascontiguousarray(np.broadcast_to(np.asarray(gap, dtype=float), (n,)))
@@ -481,4 +397,4 @@ class ContactLaw:
                      gap, v, dt, self.R, self.m, self.E, self.eta, self.cutoff, self.min_film,
                      self.ck, self.ramp, self.rtol, force, subs)
         self.last_substeps = subs
-        return force
+        return (force, {"substeps": subs}) if return_info else force

@@ -35,23 +35,54 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
 from ehdcollide.core.result import Collision
+from ehdcollide.core.scaling import initial_deformation, stiffness  # noqa: F401  (part of the model's API)
 from ehdcollide.models import closure
-from ehdcollide.models.closure import initial_deformation, stiffness  # noqa: F401  (part of the model's API)
 
 DEFAULT_CK = 0.25
 
 
-@njit(cache=True)
 def rates(A, V, y, k, ck, St):
-    """Time derivatives ``(A', V', y', F)`` of the LAT model, ``y = ln(S + A)``."""
+    """Time derivatives ``(A', V', y', F)`` of the LAT model, ``y = ln(S + A)``.
+
+    Eq. (27) solved for ``h' = y' h`` (see the module docstring), ``V' = -F/St``
+    and the Hertz force ``F = k A^(3/2)`` of eq. (10). Plain Python: the
+    compiled kernels wrap it with ``numba.njit`` (:mod:`ehdcollide.solvers.systems`).
+    """
     h = math.exp(y)
     F = k * max(A, 0.0) ** 1.5
     g = h + (1.0 - ck) * A
     den = ck * h * g + (1.0 - ck) ** 2 * A * A
     dy = ((1.0 - ck) * V * g - F * h * h) / den
     return V + h * dy, -F / St, dy, F
+
+
+def jacobian(A, V, y, k, ck, St):
+    """Partial derivatives of :func:`rates` ``(A', V', y')`` in ``(A, V, y)``.
+
+    ``V' = -k A^1.5 / St`` (eq. 10) depends on ``A`` alone, so its zero entries
+    are left out: returns ``(JAA, JAV, JAy, JVA, JyA, JyV, Jyy)``.
+    """
+    h = math.exp(y)
+    Ap = max(A, 0.0)
+    sA = math.sqrt(Ap)
+    F = k * Ap * sA
+    FA = 1.5 * k * sA
+    c = 1.0 - ck
+    g = h + c * A
+    den = ck * h * g + c * c * A * A
+    dy = (c * V * g - F * h * h) / den
+    # partial derivatives of the numerator and den (g_A = c, g_y = h, h_y = h)
+    num_A = c * c * V - FA * h * h
+    num_V = c * g
+    num_y = c * V * h - 2.0 * F * h * h
+    den_A = ck * h * c + 2.0 * c * c * A
+    den_y = ck * h * (g + h)
+    dy_A = (num_A - dy * den_A) / den
+    dy_V = num_V / den
+    dy_y = (num_y - dy * den_y) / den
+    # A' = V + h y'
+    return h * dy_A, 1.0 + h * dy_V, h * (dy + dy_y), -FA / St, dy_A, dy_V, dy_y
 
 
 def _rhs(t, u, k, ck, St):
@@ -61,33 +92,15 @@ def _rhs(t, u, k, ck, St):
 
 
 def _jac(t, u, k, ck, St):
-    """Analytic Jacobian of :func:`_rhs` in ``(A, V, y, D)``."""
+    """Analytic Jacobian of :func:`_rhs` in ``(A, V, y, D)`` (from :func:`jacobian`)."""
     A, V, y, _ = u
-    h = math.exp(y)
-    Ap = max(A, 0.0)
-    F = k * Ap**1.5
-    FA = 1.5 * k * math.sqrt(Ap)
-    c = 1.0 - ck
-    g = h + c * A
-    num = c * V * g - F * h * h
-    den = ck * h * g + c * c * A * A
-    dy = num / den
-    # partial derivatives of num and den (g_A = c, g_y = h, h_y = h)
-    num_A = c * V * c - FA * h * h
-    num_V = c * g
-    num_y = c * V * h - 2.0 * F * h * h
-    den_A = ck * h * c + 2.0 * c * c * A
-    den_y = ck * (h * g + h * h)
-    dy_A = (num_A - dy * den_A) / den
-    dy_V = num_V / den
-    dy_y = (num_y - dy * den_y) / den
-    # A' = V + h dy
-    dA_A, dA_V, dA_y = h * dy_A, 1.0 + h * dy_V, h * dy + h * dy_y
-    dA = V + h * dy
+    dA_A, dA_V, dA_y, dV_A, dy_A, dy_V, dy_y = jacobian(A, V, y, k, ck, St)
+    dA, _, _, F = rates(A, V, y, k, ck, St)
+    FA = -dV_A * St
     # D' = F (V - A')
     return [
         [dA_A, dA_V, dA_y, 0.0],
-        [-FA / St, 0.0, 0.0, 0.0],
+        [dV_A, 0.0, 0.0, 0.0],
         [dy_A, dy_V, dy_y, 0.0],
         [FA * (V - dA) - F * dA_A, F * (1.0 - dA_V), -F * dA_y, 0.0],
     ]

@@ -1,0 +1,106 @@
+"""The compiled right-hand sides the RODAS core (:mod:`.rodas`) integrates.
+
+The equations are written once, as plain Python, where they belong: the LAT
+rates and their Jacobian in :mod:`ehdcollide.models.lat` (eqs. 10, 21-27),
+the dimensionless numbers in :mod:`ehdcollide.core.scaling` (eqs. 10, 28, 29).
+This module compiles them (``numba.njit(cache=True)`` of the same functions;
+``register_jitable`` makes the scaling functions callable from compiled code)
+and adds the one switch the kernels need, between two systems of the state
+``x = (x0, x1, x2)``:
+
+``LAT``
+    ``x = (A, V, y = ln(S + A))``, the LAT model, with the contact law's
+    onset factor ``phi(S)`` on ``V'`` (``w = 0``: no factor, the model itself,
+    as ``collide_many`` integrates it).
+``RIGID``
+    ``x = (ln S, V, -)``: eq. (7) with the onset of the contact law's rigid
+    phase, ``F = (V/S) (1 - S_sw/S)`` (see :mod:`ehdcollide.dem.contact`).
+
+Parameters of a case are one row of floats, columns :data:`P_SYSTEM`,
+:data:`P_K` (``k`` of eq. 10), :data:`P_CK` (``ck`` of eq. 18), :data:`P_ST`
+(eq. 28), :data:`P_SSW` (``S_sw``, RIGID) and :data:`P_W` (the onset width).
+One compiled function with a switch (rather than functions passed as
+arguments) keeps numba's on-disk cache working: a dispatcher argument is part
+of the compiled signature and is not cached between processes.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+from numba.extending import register_jitable
+
+from ehdcollide.core import scaling
+from ehdcollide.models import lat
+
+#: The two systems (the same numbers as the contact law's phases).
+LAT, RIGID = 1, 2
+#: Columns of a parameter row.
+P_SYSTEM, P_K, P_CK, P_ST, P_SSW, P_W = range(6)
+NPAR = 6
+
+# The scaling formulas, callable from compiled code (still plain Python functions).
+register_jitable(scaling.stiffness)
+register_jitable(scaling.initial_deformation)
+register_jitable(scaling.stokes)
+register_jitable(scaling.elasticity)
+
+#: :func:`ehdcollide.models.lat.rates`, compiled.
+lat_rates = njit(cache=True, error_model="numpy")(lat.rates)
+#: :func:`ehdcollide.models.lat.jacobian`, compiled.
+lat_jacobian = njit(cache=True, error_model="numpy")(lat.jacobian)
+
+
+@njit(cache=True, error_model="numpy")
+def ramp(S, w):
+    """``(phi, dphi/dS)``: the force's onset over the outer ``w`` of the range.
+
+    ``phi = 1`` for ``S <= 1 - w``, a smoothstep down to ``phi = 0`` at the
+    cut-off ``S = 1`` (``S`` in units of ``S_c``); ``w = 0`` turns it off.
+    """
+    if w <= 0.0 or S <= 1.0 - w:
+        return 1.0, 0.0
+    if S >= 1.0:
+        return 0.0, 0.0
+    u = (S - (1.0 - w)) / w
+    return 1.0 - u * u * (3.0 - 2.0 * u), -6.0 * u * (1.0 - u) / w
+
+
+@njit(cache=True, error_model="numpy")
+def rates(P, j, x0, x1, x2):
+    """Rates ``(x0', x1', x2')`` of the system of parameter row ``P[j]``."""
+    k, ck, St, w = P[j, P_K], P[j, P_CK], P[j, P_ST], P[j, P_W]
+    if P[j, P_SYSTEM] == LAT:
+        dA, dV, dy, _ = lat_rates(x0, x1, x2, k, ck, St)
+        if w > 0.0:
+            phi, _ = ramp(math.exp(x2) - x0, w)
+            dV *= phi
+        return dA, dV, dy
+    iS = math.exp(-x0)
+    phi, _ = ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - P[j, P_SSW] * iS)  # eq. (7) with the onset factor
+    return -x1 * iS, -phi * F / St, 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def jacobian(P, j, x0, x1, x2):
+    """The Jacobian of :func:`rates`, row by row: ``(J00, J01, ..., J22)``."""
+    k, ck, St, w = P[j, P_K], P[j, P_CK], P[j, P_ST], P[j, P_W]
+    if P[j, P_SYSTEM] == LAT:
+        JAA, JAV, JAy, JVA, JyA, JyV, Jyy = lat_jacobian(x0, x1, x2, k, ck, St)
+        JVy = 0.0
+        if w > 0.0:
+            h = math.exp(x2)
+            phi, dphi = ramp(h - x0, w)
+            dV = -k * max(x0, 0.0) ** 1.5 / St  # the unramped V' of lat.rates
+            JVA = phi * JVA - dV * dphi  # S = h - A
+            JVy = dV * dphi * h
+        return JAA, JAV, JAy, JVA, 0.0, JVy, JyA, JyV, Jyy
+    iS = math.exp(-x0)
+    ssw = P[j, P_SSW]
+    phi, dphi = ramp(1.0 / iS, w)
+    F = x1 * iS * (1.0 - ssw * iS)
+    J10 = -(phi * x1 * (-iS + 2.0 * ssw * iS * iS) + F * dphi / iS) / St  # dS/dx0 = S
+    J11 = -phi * (iS - ssw * iS * iS) / St
+    return x1 * iS, -iS, 0.0, J10, J11, 0.0, 0.0, 0.0, 0.0

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from ehdcollide.core import outcome
 from ehdcollide.dem.batch import collide_many
 from ehdcollide.dem.contact import LAT, OUT, RIGID, ContactLaw
 from ehdcollide.dem.table import EPS_RANGE, ST_RANGE, STATED_ERROR, restitution
@@ -63,7 +64,8 @@ def test_dem_restitution_matches_single_collision(v_imp):
     vs, _, _ = drive(law, v_imp, dt)
     e_dem = -vs.min() / v_imp
     assert e_ref > 0.3
-    assert abs(e_dem / e_ref - 1) < 0.01
+    # measured: +6.0e-4 (v = 0.5), -1.4e-3 (v = 1.0); about three times that
+    assert abs(e_dem / e_ref - 1) < 4.5e-3
 
 
 def test_sphere_wall_restitution():
@@ -72,7 +74,7 @@ def test_sphere_wall_restitution():
     v_imp = 0.3
     e_ref = float(collide_many(law.stokes(v_imp), law.elasticity(v_imp)).restitution)
     vs, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 20)
-    assert abs(-vs.min() / v_imp / e_ref - 1) < 0.01
+    assert abs(-vs.min() / v_imp / e_ref - 1) < 0.01  # measured 5.6e-3
 
 
 @pytest.mark.parametrize("factor", [1.0, 10.0, 1e4])
@@ -84,8 +86,9 @@ def test_stable_at_large_dt(factor):
     vs, Fs, _ = drive(law, v_imp, factor * hertz_time(law, v_imp))
     assert np.all(np.isfinite(Fs))
     assert np.all(np.abs(vs) <= v_imp)  # no energy gained, no blow-up
-    _, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 200)
     assert vs[-1] < 0.0  # it rebounds and leaves the range
+    fine, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 200)
+    assert fine[-1] < 0.0 and np.all(np.abs(fine) <= v_imp)
 
 
 def test_large_step_gives_the_integrated_exit_speed():
@@ -94,7 +97,7 @@ def test_large_step_gives_the_integrated_exit_speed():
     fine, _, _ = drive(law, v_imp, hertz_time(law, v_imp) / 50)
     coarse, _, _ = drive(law, v_imp, 100 * hertz_time(law, v_imp))
     assert len(coarse) <= 2
-    assert coarse[-1] == pytest.approx(fine[-1], rel=0.01)
+    assert coarse[-1] == pytest.approx(fine[-1], rel=3e-6)  # measured 1.0e-6
 
 
 def test_force_is_continuous():
@@ -153,8 +156,12 @@ def test_table_error_on_random_off_grid_points():
     eps = np.exp(rng.uniform(math.log(EPS_RANGE[0]), math.log(EPS_RANGE[1]), 300))
     exact = collide_many(St, eps, rtol=1e-6).restitution
     assert np.abs(restitution(St, eps) - exact).max() < STATED_ERROR
-    with pytest.raises(ValueError, match="St"):
-        restitution(1e4, 1e-3)
+    # outside the range, and e > 1 (St = 0.1, eps = 0.5 gave 1.70): refused
+    assert np.isnan(restitution(1e4, 1e-3))
+    e, status = restitution([1e4, 0.1, 10.0], [1e-3, 0.5, 1e-2], with_status=True)
+    assert np.isnan(e[0]) and status[0] & outcome.WARN_OUTSIDE_CHECKED
+    assert np.isnan(e[1]) and status[1] & outcome.WARN_RESTITUTION_ABOVE_ONE
+    assert 0 < e[2] < 1 and not outcome.is_failed(status[2])
 
 
 def test_law_restitution_uses_the_table():

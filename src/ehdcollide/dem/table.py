@@ -10,8 +10,14 @@ Accuracy (measured on 4000 log-uniform random off-grid points against
 ``collide_many``): largest absolute error in ``e`` 1.1e-4 (99th percentile
 1.5e-5); the worst points lie at the edge of the stick region (St ~ 6,
 eps ~ 1e-7, where ``e`` turns from ~0 to its rebound branch) and at
-eps ~ 1. :data:`STATED_ERROR` is the bound the tests check. Outside the
-grid a ``ValueError`` is raised (no extrapolation).
+eps ~ 1. :data:`STATED_ERROR` is the bound the tests check.
+
+Refusals: outside the grid, and wherever a tabulated corner of the point's
+cell failed or has ``e > 1`` (a ``WARN_RESTITUTION_ABOVE_ONE`` case: the
+paper's start, not physics; e.g. St = 0.1, eps = 0.5 gave 1.70 before),
+:func:`restitution` returns NaN; ``with_status=True`` also returns the
+status codes (:mod:`ehdcollide.core.outcome`; the bitwise OR over the cell's
+corners, plus ``WARN_OUTSIDE_CHECKED`` outside the grid).
 
 ``e`` here is the paper's restitution, the largest separating speed over the
 impact speed with ``S0`` the start (in the contact law: the cut-off
@@ -27,6 +33,7 @@ from functools import lru_cache
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
+from ehdcollide.core import outcome
 from ehdcollide.dem.batch import collide_many
 from ehdcollide.models.lat import DEFAULT_CK
 
@@ -38,19 +45,39 @@ STATED_ERROR = 2e-4
 
 
 @lru_cache(maxsize=8)
-def table(ck: float = DEFAULT_CK) -> RegularGridInterpolator:
-    """The interpolant of ``e`` in ``(ln St, ln eps)`` (built once per ``ck``)."""
+def _tabulated(ck: float):
+    """(interpolant, grid axes, status grid) for ``ck`` (built once)."""
     lS = np.linspace(math.log(ST_RANGE[0]), math.log(ST_RANGE[1]), SHAPE[0])
     le = np.linspace(math.log(EPS_RANGE[0]), math.log(EPS_RANGE[1]), SHAPE[1])
-    e = collide_many(np.exp(lS)[:, None], np.exp(le)[None, :], ck, rtol=1e-6).restitution
-    return RegularGridInterpolator((lS, le), e, method="cubic", bounds_error=True)
+    r = collide_many(np.exp(lS)[:, None], np.exp(le)[None, :], ck, rtol=1e-6)
+    status = r.status.copy()
+    e = np.where(r.failed, 0.0, r.restitution)  # failed cells are refused by their status
+    return RegularGridInterpolator((lS, le), e, method="cubic", bounds_error=True), (lS, le), status
 
 
-def restitution(St, eps, ck: float = DEFAULT_CK):
-    """Interpolated restitution ``e(St, eps)`` (arrays broadcast)."""
+def table(ck: float = DEFAULT_CK) -> RegularGridInterpolator:
+    """The interpolant of ``e`` in ``(ln St, ln eps)`` (built once per ``ck``)."""
+    return _tabulated(float(ck))[0]
+
+
+def restitution(St, eps, ck: float = DEFAULT_CK, *, with_status=False):
+    """Interpolated restitution ``e(St, eps)`` (arrays broadcast).
+
+    NaN outside the table's range and where a corner of the cell failed or
+    has ``e > 1`` (see the module docstring). With ``with_status`` returns
+    ``(e, status)``, ``status`` the outcome codes of the cell's corners.
+    """
     St, eps = np.broadcast_arrays(np.asarray(St, dtype=float), np.asarray(eps, dtype=float))
-    for name, x, (lo, hi) in (("St", St, ST_RANGE), ("eps", eps, EPS_RANGE)):
-        if not np.all((x >= lo) & (x <= hi)):
-            raise ValueError(f"{name} must lie in the table's range [{lo:g}, {hi:g}]")
-    pts = np.stack([np.log(St).ravel(), np.log(eps).ravel()], axis=-1)
-    return table(float(ck))(pts).reshape(St.shape)
+    interp, (lS, le), grid = _tabulated(float(ck))
+    x, y = np.log(St).ravel(), np.log(eps).ravel()
+    inside = (x >= lS[0]) & (x <= lS[-1]) & (y >= le[0]) & (y <= le[-1])
+    status = np.full(x.shape, outcome.WARN_OUTSIDE_CHECKED, dtype=np.int64)
+    i = np.clip(np.searchsorted(lS, x[inside]) - 1, 0, lS.size - 2)
+    j = np.clip(np.searchsorted(le, y[inside]) - 1, 0, le.size - 2)
+    status[inside] = grid[i, j] | grid[i + 1, j] | grid[i, j + 1] | grid[i + 1, j + 1]
+    e = np.full(x.shape, np.nan)
+    e[inside] = interp(np.stack([x[inside], y[inside]], axis=-1))
+    refused = ~inside | outcome.is_failed(status) | (status & outcome.WARN_RESTITUTION_ABOVE_ONE != 0)
+    e[refused] = np.nan
+    e = e.reshape(St.shape)
+    return (e, status.reshape(St.shape)) if with_status else e

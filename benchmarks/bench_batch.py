@@ -24,6 +24,7 @@ import time
 
 import numba
 import numpy as np
+from _previous_kernels import collide_many_previous  # the baseline: the kernel before solvers/rodas.py
 from scipy.integrate import solve_ivp
 
 from ehdcollide.dem.batch import RELAXED, RTOL, collide_many
@@ -82,12 +83,16 @@ def main(n_ref=100, n_timed=200_000):
     e_batch = collide_many(St, eps).restitution
     reps = max(1, n_timed // n_ref)
     St_t, eps_t = np.tile(St, reps), np.tile(eps, reps)
+    collide_many_previous(St[:4], eps[:4])
     n_all = numba.get_num_threads()
     numba.set_num_threads(1)
     t1, _ = timed(collide_many, St_t, eps_t)
+    p1, _ = timed(collide_many_previous, St_t, eps_t)
     numba.set_num_threads(n_all)
     tn, _ = timed(collide_many, St_t, eps_t)
+    pn, _ = timed(collide_many_previous, St_t, eps_t)
     rate1, raten = St_t.size / t1, St_t.size / tn
+    print(f"throughput new/previous kernel: 1 thread {p1 / t1:.2f}, {n_all} threads {pn / tn:.2f}")
 
     print()
     print(f"collide_many, 1 thread : {rate1:12,.0f} collisions/s  ({St_t.size} collisions)")

@@ -153,3 +153,10 @@ def test_lazy_top_level_names():
     assert ehdcollide.collide is collide
     with pytest.raises(AttributeError):
         ehdcollide.nothing_here  # noqa: B018
+
+
+def test_auto_ck_outside_its_grid_warns():
+    inside = collide(St=5, eps=1e-3, model="lat", ck="auto")
+    assert not any("calibration grid" in w for w in inside.warnings)
+    outside = collide(St=5, eps=1e-8, model="lat", ck="auto")
+    assert any("calibration grid" in w for w in outside.warnings) and outside.status == "warning"

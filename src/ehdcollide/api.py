@@ -109,12 +109,14 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     if St is None or eps is None:
         raise InputError("St and eps: both are required (or give physical inputs)")
     St, eps = positive(St, "St"), positive(eps, "eps")
+    auto_note = None
     if options.get("ck") == "auto":
         if not spec.takes_ck or spec.name != "lat":
             raise InputError(f"ck: 'auto' is calibrated for the lat model, not '{model}'")
-        from ehdcollide.studies.calibration import auto_ck
+        from ehdcollide.studies.calibration import auto_ck, auto_ck_note
 
         options["ck"] = auto_ck(St, eps)
+        auto_note = auto_ck_note(St, eps)
     options = spec.check_options(options)
     try:
         result = spec.solve(St, eps, **options)
@@ -125,6 +127,8 @@ def collide(St: float | None = None, eps: float | None = None, *, model: str = "
     except (RuntimeError, ArithmeticError) as exc:
         result = Collision.failed(model, St, eps, options, f"the {model} solver failed: {_first_line(exc)}")
     _check_after(spec, result)
+    if auto_note:
+        result.warn(auto_note)
     if case is not None:
         result.scales = case.scales
         check_result(case, result)

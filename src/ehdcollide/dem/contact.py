@@ -76,6 +76,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit, prange
 
+from ehdcollide.core.outcome import FAILED_NONFINITE, FAILED_STEP_LIMIT, describe
 from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
 from ehdcollide.dem.batch import END_TOL
 from ehdcollide.models.lat import DEFAULT_CK
@@ -176,7 +177,7 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
         h, A = gap, 0.0
         if gap > Sc:
             if v <= 0.0 or gap - v * dt >= Sc:
-                return phase, h, A, v0, ssw, hsub, 0.0, 0
+                return phase, h, A, v0, ssw, hsub, 0.0, 0, 0
             t_left -= (gap - Sc) / v
             h = Sc
         v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
@@ -231,13 +232,17 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
         if event < 0:
             break
     force = m * (v - V) / dt
-    return phase, h, A, v0, ssw, hsub, force, subs
+    code = FAILED_STEP_LIMIT if event < 0 else 0  # the rest of the step was not integrated
+    if not math.isfinite(force):
+        code |= FAILED_NONFINITE
+    return phase, h, A, v0, ssw, hsub, force, subs, code
 
 
 @njit(parallel=True, cache=True, error_model="numpy")
-def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol, force, subs):
+def _step_kernel(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, ck, w, rtol, force, subs,
+                 status):
     for i in prange(phase.shape[0]):
-        (phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], force[i], subs[i]) = _pair_step(
+        (phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], force[i], subs[i], status[i]) = _pair_step(
             phase[i], h[i], A[i], v0[i], ssw[i], hsub[i], gap[i], v[i], dt,
             R, m, E, eta, Sc, delta, ck, w, rtol)
 
@@ -377,9 +382,15 @@ class ContactLaw:
         step (read only for pairs out of range); ``v`` (m/s): approach
         velocities ``-dS/dt`` at the start of the step. A positive force pushes
         the bodies apart. Updates ``state`` in place. With ``return_info``
-        returns ``(force, {"substeps": ...})``, the RODAS sub-steps per pair of
-        this call (also kept, for existing scripts, as ``last_substeps``; that
-        attribute is shared by all callers of this law).
+        returns ``(force, {"substeps": ..., "status": ...})``: the RODAS
+        sub-steps per pair of this call (also kept, for existing scripts, as
+        ``last_substeps``; that attribute is shared by all callers of this
+        law) and a status code per pair (:mod:`ehdcollide.core.outcome`): 0,
+        or ``FAILED_STEP_LIMIT`` when the sub-step limit :data:`MAX_SUBSTEPS`
+        stopped the integration before the end of the step (the force is then
+        the mean over the part integrated), ``FAILED_NONFINITE`` for a
+        non-finite force. Without ``return_info`` such pairs raise a
+        ``RuntimeError``: a truncated step is never passed off silently.
         """
         n = state.phase.shape[0]
         gap = np.ascontiguousarray(np.broadcast_to(np.asarray(gap, dtype=float), (n,)))
@@ -393,8 +404,16 @@ class ContactLaw:
             raise ValueError("gap must not be NaN")
         force = np.empty(n)
         subs = np.empty(n, dtype=np.int64)
+        status = np.empty(n, dtype=np.int64)
         _step_kernel(state.phase, state.film, state.alpha, state.v0, state.s_switch, state.substep,
                      gap, v, dt, self.R, self.m, self.E, self.eta, self.cutoff, self.min_film,
-                     self.ck, self.ramp, self.rtol, force, subs)
+                     self.ck, self.ramp, self.rtol, force, subs, status)
         self.last_substeps = subs
-        return (force, {"substeps": subs}) if return_info else force
+        if return_info:
+            return force, {"substeps": subs, "status": status}
+        bad = np.flatnonzero(status)
+        if bad.size:
+            raise RuntimeError(f"contact law: {bad.size} pair(s) not integrated over the step "
+                               f"(first: pair {bad[0]}, {'; '.join(describe(status[bad[0]]))}); "
+                               "use a shorter dt, or step(..., return_info=True) to handle them")
+        return force

@@ -56,9 +56,9 @@ def segment(St, S1, V1, T1, V_end, n=400):
 
 
 def _scaled_ei(x):
-    """``exp(-x) Ei(x)``; for ``x > 50`` its asymptotic series (error below 1e-16 there)."""
+    """``exp(-x) Ei(x)``; for ``|x| > 50`` its asymptotic series (error below 1e-16 there)."""
     x = np.asarray(x, dtype=float)
-    big = x > 50.0
+    big = np.abs(x) > 50.0
     small = np.where(big, 0.0, x)
     out = np.exp(-small) * expi(small)
     xb = np.where(big, x, 100.0)

@@ -77,7 +77,7 @@ import numpy as np
 from numba import njit, prange
 
 from ehdcollide.core.outcome import FAILED_NONFINITE, FAILED_STEP_LIMIT, describe
-from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
+from ehdcollide.core.scaling import RELAXED, elasticity, force_scale, initial_deformation, stiffness, stokes
 from ehdcollide.dem.batch import END_TOL
 from ehdcollide.models.lat import DEFAULT_CK
 from ehdcollide.solvers import rodas, systems
@@ -181,7 +181,7 @@ def _pair_step(phase, h, A, v0, ssw, hsub, gap, v, dt, R, m, E, eta, Sc, delta, 
             t_left -= (gap - Sc) / v
             h = Sc
         v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
-        hsub = 1e-3 * Sc / v0 * min(1.0, m * v0 / (6.0 * math.pi * eta * R * R))
+        hsub = 1e-3 * Sc / v0 * min(1.0, stokes(m, v0, eta, R))
     t0 = Sc / v0
     St = stokes(m, v0, eta, R)  # eq. (28)
     eps = elasticity(eta, v0, R, E, Sc)  # eq. (29)
@@ -354,15 +354,15 @@ class ContactLaw:
     # -- the collision's dimensionless numbers ------------------------------
     def stokes(self, v):
         """``St = m* v / (6 pi eta R*^2)`` (eq. 28) at impact speed ``v`` (m/s)."""
-        return self.m * np.asarray(v, dtype=float) / (6.0 * math.pi * self.eta * self.R**2)
+        return stokes(self.m, np.asarray(v, dtype=float), self.eta, self.R)
 
     def elasticity(self, v):
         """``eps = 4 eta v R*^1.5 / (pi E* S_c^2.5)`` (eq. 29) with ``S0 = S_c``."""
-        return 4.0 * self.eta * np.asarray(v, dtype=float) * self.R**1.5 / (math.pi * self.E * self.cutoff**2.5)
+        return elasticity(self.eta, np.asarray(v, dtype=float), self.R, self.E, self.cutoff)
 
     def force_scale(self, v):
         """``F0 = 6 pi eta v R*^2 / S_c`` (N), the rigid force at the cut-off."""
-        return 6.0 * math.pi * self.eta * np.asarray(v, dtype=float) * self.R**2 / self.cutoff
+        return force_scale(self.eta, np.asarray(v, dtype=float), self.R, self.cutoff)
 
     def restitution(self, v):
         """Restitution at impact speed ``v`` from the table (interpolated)."""

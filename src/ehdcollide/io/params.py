@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 from functools import lru_cache
 
+from ehdcollide.core import scaling
 from ehdcollide.core.errors import InputError
 from ehdcollide.core.result import Scales
 
@@ -251,13 +252,12 @@ class PhysicalCase:
     @property
     def St(self) -> float:
         """Stokes number, eq. (28)."""
-        return self.m * self.velocity / (6.0 * math.pi * self.fluid.viscosity * self.R**2)
+        return scaling.stokes(self.m, self.velocity, self.fluid.viscosity, self.R)
 
     @property
     def eps(self) -> float:
         """Elasticity parameter, eq. (29)."""
-        eta, v0, R, S0 = self.fluid.viscosity, self.velocity, self.R, self.gap
-        return 4.0 * eta * v0 * R**1.5 / (math.pi * self.E * S0**2.5)
+        return scaling.elasticity(self.fluid.viscosity, self.velocity, self.R, self.E, self.gap)
 
     @property
     def reynolds_film(self) -> float | None:

@@ -133,13 +133,9 @@ def integrate(model: str, St: float, eps: float, options: dict, rhs, jac=None,
             h = np.concatenate([h, Sr[1:]])
             We = np.concatenate([We, np.zeros(n)])
             D = np.concatenate([D, Dr[1:]])
-    result = Collision(
+    return Collision(
         model=model, St=St, eps=eps, options=options,
         t=t, S=S, v=V, force=F, alpha=A, film=h,
         restitution_at_S0=restitution_at_S0, warnings=warnings,
         extra={"dissipated": D, "elastic_energy": We},
     )
-    if result.restitution > 1.0:
-        result.warn(f"restitution {result.restitution:.3g} > 1: the elastic energy of the paper's start, "
-                    "not a physical rebound")
-    return result

@@ -254,13 +254,13 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rt
 
 
 @njit(cache=True, error_model="numpy")
-def _keep_film(data, p, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
+def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
     """Write the row of a film pair stepped by :func:`_fast_step`; ``(force, status, 1)``."""
     if phase == LAT:
         ssw = V  # the film's approach speed at the end of the step (for follow)
-    data[p, 0], data[p, 1], data[p, 2], data[p, 3] = phase, S + A, A, v0
-    data[p, 4], data[p, 5], data[p, 6] = ssw, hsub, onset
-    data[p, 7] = gap + (S - S0)
+    row[0], row[1], row[2], row[3] = phase, S + A, A, v0
+    row[4], row[5], row[6] = ssw, hsub, onset
+    row[7] = gap + (S - S0)
     return m * (v - V) / dt, (FILM_APPROACH if phase == LAT else SUCTION), 1
 
 
@@ -271,24 +271,25 @@ def _separation(phase, h, A, ha):
 
 
 @njit(cache=True, error_model="numpy")
-def _pair_step(data, p, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
-               max_sub):
-    """One pair over one DEM step (SI); updates the row ``data[p]``. Returns ``(force, status, sub-steps)``.
+def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
+              max_sub):
+    """One pair over one DEM step (SI); updates its state ``row`` (:mod:`ehdcollide.dem.pairs`) in place.
+    Returns ``(force, status, sub-steps)``.
 
     ``pcav`` (Pa, ``-inf``: none): the cavitation pressure, made dimensionless with the pair's own
     scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start)."""
-    phase = int(data[p, 0])
-    h, A, v0, ssw = data[p, 1], data[p, 2], data[p, 3], data[p, 4]
-    hsub, onset, gnext = data[p, 5], data[p, 6], data[p, 7]
+    phase = int(row[0])
+    h, A, v0, ssw = row[1], row[2], row[3], row[4]
+    hsub, onset, gnext = row[5], row[6], row[7]
     if phase == OUT and gap > Sc and (v <= 0.0 or gap - v * dt >= Sc):  # stays out: no force
-        data[p, 1], data[p, 2] = gap, 0.0
+        row[1], row[2] = gap, 0.0
         return 0.0, OUT_OF_RANGE, 0
     if phase == LAT or phase == RIGID:  # the fast path
         S = h - A + (gap - gnext if follow else 0.0)
         ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw,
                                     pcav * Sc * Sc / (eta * v0 * R), rtol, rigid_tol, follow)
         if ok:
-            return _keep_film(data, p, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, ssw, hsub, onset)
+            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, ssw, hsub, onset)
     x = np.empty(3)
     V = v  # m/s, approach velocity
     t_left = dt
@@ -317,7 +318,7 @@ def _pair_step(data, p, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rto
         h, A = gap, 0.0
         if gap > Sc:
             if v <= 0.0 or gap - v * dt >= Sc:
-                data[p, 0], data[p, 1], data[p, 2] = OUT, gap, 0.0
+                row[0], row[1], row[2] = OUT, gap, 0.0
                 return 0.0, OUT_OF_RANGE, 0
             t_left -= (gap - Sc) / v
             h = Sc
@@ -400,13 +401,13 @@ def _pair_step(data, p, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rto
     force = m * (v - V) / dt
     S_end = h if phase == OUT else _separation(phase, h, A, ha)
     if not (math.isfinite(force) and math.isfinite(S_end) and math.isfinite(A)):
-        data[p, 0], data[p, 1], data[p, 2] = OUT, gap, 0.0
+        row[0], row[1], row[2] = OUT, gap, 0.0
         return 0.0, OUT_OF_RANGE | flag | NONFINITE, subs
     if phase == LAT:
         ssw = V  # the film's approach speed at the end of the step (for follow)
-    data[p, 0], data[p, 1], data[p, 2], data[p, 3] = phase, h, A, v0
-    data[p, 4], data[p, 5], data[p, 6] = ssw, hsub, onset
-    data[p, 7] = gap + (S_end - S_start)
+    row[0], row[1], row[2], row[3] = phase, h, A, v0
+    row[4], row[5], row[6] = ssw, hsub, onset
+    row[7] = gap + (S_end - S_start)
     if phase == OUT:
         stage = OUT_OF_RANGE
     elif phase == LAT:
@@ -420,7 +421,7 @@ def _pair_step(data, p, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rto
 
 def step_pairs(data, i, j, gap, v, dt, inv_R, inv_m, comp, wall_inv_m, wall_comp,
                 eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub, force, status, subs):
-    """All pairs of one DEM step: the reduced quantities (eq. 11) and :func:`_pair_step`."""
+    """All pairs of one DEM step: the reduced quantities (eq. 11) and `pair_step`."""
     for p in prange(data.shape[0]):
         a, b = i[p], j[p]
         iR, im, cp = inv_R[a], inv_m[a], comp[a]
@@ -428,8 +429,8 @@ def step_pairs(data, i, j, gap, v, dt, inv_R, inv_m, comp, wall_inv_m, wall_comp
             iR, im, cp = iR + inv_R[b], im + inv_m[b], cp + comp[b]
         else:
             im, cp = im + wall_inv_m, cp + wall_comp
-        force[p], status[p], subs[p] = _pair_step(
-            data, p, gap[p], v[p], dt, 1.0 / iR, 1.0 / im, 1.0 / cp,
+        force[p], status[p], subs[p] = pair_step(
+            data[p], gap[p], v[p], dt, 1.0 / iR, 1.0 / im, 1.0 / cp,
             eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub)
 
 

@@ -20,7 +20,7 @@ dry step needs). The contact:
 Each run: ``--warm`` steps untimed (numba kernels load from cache, LAMMPS sets
 up), then ``--steps`` timed. Printed: steps per second of each, ``ratio`` =
 native / ehd (the wet step's cost in dry steps), the pairs in range per step
-and where the callback spends its time.
+and the shares of the wall time in the callback and in its stepping pass (geometry, slots, the law).
 """
 
 from __future__ import annotations
@@ -82,29 +82,16 @@ def build(lmp, n, gap, seed, wet):
 def measure(n, gap, seed, wet, warm, steps):
     lmp = open_lammps()
     coupling = build(lmp, n, gap, seed, wet)
-    law_s = [0.0]
-    if coupling is not None:  # time the law's share of the callback
-        step = coupling.law.step
-
-        def timed(*args):
-            t = time.perf_counter()
-            out = step(*args)
-            law_s[0] += time.perf_counter() - t
-            return out
-
-        coupling.law.step = timed
     lmp.command(f"run {warm}")
-    s0 = coupling.counters.seconds if coupling else 0.0
-    p0 = coupling.counters.pair_steps if coupling else 0
-    law_s[0] = 0.0
+    c = coupling.counters if coupling else None
+    s0, a0, p0 = (c.seconds, c.advance_seconds, c.pair_steps) if c else (0.0, 0.0, 0)
     t = time.perf_counter()
     lmp.command(f"run {steps}")
     wall = time.perf_counter() - t
     out = {"steps_per_s": steps / wall}
     if coupling is not None:
-        out.update(pairs_per_step=(coupling.counters.pair_steps - p0) / steps,
-                   callback_share=(coupling.counters.seconds - s0) / wall, law_share=law_s[0] / wall,
-                   flagged=coupling.counters.flagged)
+        out.update(pairs_per_step=(c.pair_steps - p0) / steps, callback_share=(c.seconds - s0) / wall,
+                   advance_share=(c.advance_seconds - a0) / wall, flagged=c.flagged)
     lmp.close()
     return out
 
@@ -123,7 +110,7 @@ def main(argv=None):
     out = {"steps_per_s_native": round(native["steps_per_s"], 2), "steps_per_s_ehd": round(ehd["steps_per_s"], 2),
            "ratio": round(native["steps_per_s"] / ehd["steps_per_s"], 3), "n": args.n,
            "ehd_pairs_per_step": round(ehd["pairs_per_step"], 1), "ehd_callback_share": round(ehd["callback_share"], 3),
-           "ehd_law_share": round(ehd["law_share"], 3), "ehd_flagged": ehd["flagged"]}
+           "ehd_advance_share": round(ehd["advance_share"], 3), "ehd_flagged": ehd["flagged"]}
     print(json.dumps(out) if args.json else "\n".join(f"{k:>22}: {v}" for k, v in out.items()))
 
 

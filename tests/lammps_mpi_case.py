@@ -5,8 +5,12 @@
 24 glass beads (radius 0.5 mm) in 10 cSt silicone oil on a 4 x 2 x 3 grid,
 with seeded random velocities of 0.1-0.3 m/s and gravity, collide with each
 other and with the wall ``z = 0`` across the middle of the box, where two ranks
-split it. Each rank prints its coupling counters (a JSON line); rank 0 writes the
-positions and velocities by atom id (``OUT.npy``: rows id-1, columns x y z vx vy vz).
+split it, while all drift along x at 2 m/s through the box, periodic in x: pairs
+in the film cross the ranks' boundary (an atom migrates) and the periodic face
+(an atom is re-imaged); a 25th bead crosses the ranks' boundary in the film of
+the wall, so that its state is taken from the slots on the second rank. Each rank prints its coupling counters (a JSON line);
+rank 0 writes the positions and velocities by atom id (``OUT.npy``: rows id-1,
+columns x y z vx vy vz).
 """
 
 from __future__ import annotations
@@ -22,12 +26,12 @@ from ehdcollide.dem.law import WetContact
 from ehdcollide.dem.particles import Particles
 from ehdcollide.io.params import fluid, material
 
-R, CUTOFF, STEPS = 0.5e-3, 20e-6, 2000
+R, CUTOFF, STEPS, DRIFT = 0.5e-3, 20e-6, 2000, 2.0
 
 
 def main(out):
     glass, oil = material("glass"), fluid("silicone-oil-10cSt")
-    law = WetContact(Particles(radius=np.full(24, R), E=glass.E, nu=glass.nu, density=glass.density),
+    law = WetContact(Particles(radius=np.full(25, R), E=glass.E, nu=glass.nu, density=glass.density),
                      oil.viscosity, CUTOFF, roughness=0.0, wall=dict(E=math.inf, nu=glass.nu))
     rng = np.random.default_rng(7)
     pitch = 2 * R + 40e-6
@@ -36,9 +40,13 @@ def main(out):
     v = rng.uniform(-1, 1, x.shape)
     v *= rng.uniform(0.1, 0.3, (len(x), 1)) / np.linalg.norm(v, axis=1, keepdims=True)
     v[:, 0] -= 0.2 * np.sign(x[:, 0] - 2 * pitch)  # the two halves meet in the middle
+    v[:, 0] += DRIFT
+    # and one more just before the middle, in the film of the wall as it crosses
+    x = np.vstack([x, [2 * pitch - 0.1e-3, 3.1e-3, R + 10e-6]])
+    v = np.vstack([v, [DRIFT, 0.0, -0.02]])
     lmp = open_lammps()
     L = 4 * pitch
-    lmp.commands_list(["units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+    lmp.commands_list(["units si", "atom_style sphere", "boundary p f f", "atom_modify map array", "processors * 1 1",
                        f"region box block 0 {L} 0 {L} 0 {L}", "create_box 1 box"])
     lmp.create_atoms(len(x), list(range(1, len(x) + 1)), [1] * len(x), x.ravel().tolist(), v.ravel().tolist())
     skin = 0.1 * R
@@ -53,7 +61,7 @@ def main(out):
     xs = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(-1, 3)
     vs = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(-1, 3)
     rank = lmp.extract_setting("world_rank")
-    print(json.dumps({"rank": rank, **coupling.summary()}), flush=True)
+    print(json.dumps({"rank": rank, "grid": lmp.extract_global("procgrid"), **coupling.summary()}), flush=True)
     lmp.close()
     if rank == 0:
         np.save(out, np.hstack([xs, vs]))

@@ -74,6 +74,9 @@ def test_two_mpi_ranks_give_the_trajectory_of_one(tmp_path):
     assert all(r["pair_steps"] > 0 for r in r2)
     assert sum(r["pair_steps"] for r in r2) >= r1[0]["pair_steps"] > 100
     assert all(r["flagged"] == 0 and r["dropped"] == 0 and r["no_slot"] == 0 for r in r1 + r2)
+    # pairs in the film crossed the ranks' boundary: their states came from the per-atom slots
+    # (without them the run on 2 ranks departs from the run on 1 by ~6e-3 m/s)
+    assert all(r["grid"] == [2, 1, 1] for r in r2) and sum(r["recovered"] for r in r2) > 0
     dx = np.abs(s1[:, :3] - s2[:, :3]).max()
     dv = np.abs(s1[:, 3:] - s2[:, 3:]).max()
     assert dx < 1e-12 and dv < 1e-9, f"1 vs 2 ranks: positions differ by {dx:.3g} m, velocities by {dv:.3g} m/s"

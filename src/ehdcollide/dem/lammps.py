@@ -15,11 +15,14 @@ step and MPI rank,
    arrays x, radius, id, with a skin of one cut-off, rebuilt when LAMMPS
    reorders its atoms or one has moved by half the skin), and the owned atoms
    near the wall plane ``z = wall_z`` (partner -1);
-2. takes each pair's film state from per-atom slots, a ``fix property/atom``
-   array that LAMMPS migrates with its atom between ranks and sorts with it;
-3. advances all pairs in one call of the law over the LAMMPS step ``dt``;
-4. writes the states back to the slots of the owned atoms of each pair and
-   the forces, equal and opposite along the normal, into the fix's force array.
+2. steps the candidates in reach in one compiled parallel pass
+   (:func:`~ehdcollide.dem.lammps_step.advance`): gap, normal and approach
+   speed, the pair's film state from per-atom slots (a ``fix property/atom``
+   array that LAMMPS migrates with its atom between ranks and sorts with it),
+   the law's pair step over the LAMMPS step ``dt``;
+3. writes, in one serial pass (:func:`~ehdcollide.dem.lammps_step.store_back`),
+   the forces, equal and opposite along the normal, into the fix's force
+   array and the states back to the slots of the owned atoms of each pair.
 
 Positions, velocities and forces stay in LAMMPS. The callback is called after
 the drift, with positions at ``t_{n+1}`` and velocities at ``t_{n+1/2}``
@@ -35,6 +38,7 @@ last step again.
 from __future__ import annotations
 
 import ctypes
+import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -43,16 +47,10 @@ from importlib import metadata
 import numba
 import numpy as np
 
-from ehdcollide.dem.lammps_pairs import (
-    add_forces,
-    find_pairs,
-    gather_rows,
-    geometry,
-    max_speed,
-    moved_beyond,
-    same_tags,
-    scatter_rows,
-)
+from ehdcollide.dem.kernel import NONFINITE, SUBSTEP_LIMIT
+from ehdcollide.dem.lammps_pairs import find_pairs, max_speed, moved_beyond, same_tags
+from ehdcollide.dem.lammps_step import BAD_PAIR, advance, near_faces, pair_keys, slot_columns, store_back
+from ehdcollide.dem.pairs import C_V0, OUT
 
 #: The MPI library the lammps wheel is linked against (MPICH ABI).
 MPI_SONAME = "libmpi.so.12"
@@ -103,8 +101,8 @@ def open_lammps(args=("-log", "none", "-screen", "none"), *, check=True):
 
 
 class WetLaw:
-    """A :class:`~ehdcollide.dem.law.WetContact` on state rows: particle ``k`` of its
-    ``Particles`` is the LAMMPS atom with id ``k + 1``; the wall is ``j = -1``."""
+    """A :class:`~ehdcollide.dem.law.WetContact` for the coupling: particle ``k`` of its
+    ``Particles`` is the LAMMPS atom with id ``k + 1``; the wall is partner -1."""
 
     def __init__(self, law):
         from ehdcollide.dem.pairs import NCOL
@@ -113,18 +111,14 @@ class WetLaw:
         self.nfields = NCOL
         self.cutoff = law.cutoff
 
-    def step(self, ti, tj, gap, v, dt, rows, found):
-        """Advance the pairs (atom ids ``ti``, ``tj``; ``tj = -1`` the wall); ``rows`` in place,
-        reset where not ``found`` (new in range). Returns ``(force, status, keep, failed)``:
-        ``keep`` the pairs still in range, ``failed`` those whose step was not integrated."""
-        from ehdcollide.dem.law import NONFINITE, SUBSTEP_LIMIT
-        from ehdcollide.dem.pairs import C_V0, OUT, PairState
-
-        fresh = ~found
-        rows[fresh] = 0.0
-        rows[fresh, C_V0] = 1.0
-        force, status = self.law.step(ti - 1, np.where(tj < 0, -1, tj - 1), gap, v, dt, PairState(rows))
-        return force, status, rows[:, 0] != OUT, (status & (SUBSTEP_LIMIT | NONFINITE)) != 0
+    def kernel_args(self):
+        """The law's arguments of :func:`ehdcollide.dem.lammps_step.advance`, in order."""
+        law, p = self.law, self.law.particles
+        w_im, w_cp = (0.0, 0.0) if law.wall is None else (law.wall.inv_mass, law.wall.compliance)
+        pcav = -math.inf if law.cavitation_pressure is None else law.cavitation_pressure
+        return (p.inv_radius, p.inv_mass, p.compliance, w_im, w_cp, law.eta, law.cutoff, law.roughness,
+                law.min_film, pcav, law.ck, law.ramp, law.rtol, law.rigid_tol, law.damping, law.follow_gap,
+                law.max_substeps)
 
 
 @dataclass
@@ -155,11 +149,15 @@ class Counters:
     lists: int = 0
     #: pair states lost because the pair was no longer found within reach
     dropped: int = 0
+    #: pair states taken from the per-atom slots (after LAMMPS migrated or re-imaged an atom)
+    recovered: int = 0
     #: pair states not stored for want of a free slot (raise ``slots``)
     no_slot: int = 0
     #: pair steps with a non-zero status (see ehdcollide.core.outcome)
     flagged: int = 0
     seconds: float = 0.0
+    #: of which in the stepping pass (geometry, slots read, the law)
+    advance_seconds: float = 0.0
     status_seen: set = field(default_factory=set)
 
 
@@ -173,10 +171,8 @@ class LammpsCoupling:
         of at least :meth:`ghost_cutoff` (``comm_modify cutoff``), after the
         atoms exist.
     law : WetLaw
-        Or any object with ``nfields``, ``cutoff`` and ``step(ti, tj, gap, v,
-        dt, rows, found) -> (force, status, keep, failed)`` (``ti``, ``tj``
-        atom ids, ``tj = -1`` the wall; ``rows`` the pairs' states, in place;
-        ``found``: False for pairs new in range, whose rows are to be reset).
+        The wet contact law; its kernel steps the pairs inside the compiled pass
+        (:mod:`ehdcollide.dem.lammps_step`).
     wall_z : float or None
         A plane wall at ``z = wall_z`` below the spheres.
     slots : int
@@ -184,7 +180,7 @@ class LammpsCoupling:
     observer : callable, optional
         Called with a :class:`Pairs` after every step.
     threads : int
-        numba threads for the law inside the callback (default 1: one per MPI
+        numba threads for the stepping pass inside the callback (default 1: one per MPI
         rank; more only where the rank has cores to itself, idle numba threads
         compete with LAMMPS and the other ranks).
     """
@@ -196,12 +192,16 @@ class LammpsCoupling:
         self.slots = int(slots)
         self.observer = observer
         self.counters = Counters()
-        self.width = 1 + law.nfields + 1  # partner tag, the law's row, the last force
+        self.columns = slot_columns(self.slots, law.nfields)
+        self._law_args = law.kernel_args()
         self._last_step = None
         self._cap = 1024
         self._skin = law.cutoff  # of the candidate list
-        self._tags = self._xref = self._ci = self._cj = None
-        lmp.command(f"fix {fix_id}_state all property/atom d2_{fix_id} {1 + self.slots * self.width} ghost no")
+        self._tags = self._xref = None
+        # the candidates and their states (module lammps_step): empty until the first list
+        self._ci = self._cj = self._keys = np.zeros(0, np.int64)
+        self._rows, self._last, self._fresh = np.zeros((0, law.nfields)), np.zeros(0), np.zeros(0, np.bool_)
+        lmp.command(f"fix {fix_id}_state all property/atom d2_{fix_id} {self.columns} ghost no")
         lmp.command(f"fix {fix_id} {group} external pf/callback 1 1")
         lmp.set_fix_external_callback(fix_id, self._callback)
 
@@ -211,15 +211,15 @@ class LammpsCoupling:
         spare for the pairs' reach) and the neighbour skin."""
         return 2.0 * max_radius + 1.5 * cutoff + skin
 
-    def _step_law(self, *args):
-        """The law's step on ``self.threads`` numba threads."""
+    def _advance(self, *args):
+        """:func:`advance` on ``self.threads`` numba threads."""
         previous = numba.get_num_threads()
         want = min(self.threads, numba.config.NUMBA_NUM_THREADS)
         if want == previous:
-            return self.law.step(*args)
+            return advance(*args)
         numba.set_num_threads(want)
         try:
-            return self.law.step(*args)
+            return advance(*args)
         finally:
             numba.set_num_threads(previous)
 
@@ -230,67 +230,122 @@ class LammpsCoupling:
             return True
         return moved_beyond(x, self._xref, len(tags), 0.5 * self._skin)
 
+    def _rebuild(self, X, R, T, nlocal, ntot, wall_z):
+        """A new candidate list. The states are carried over by pair key, or by the two tags
+        alone where the owned/ghost roles have changed (both copies of a pair are stepped alike);
+        the pairs still new are marked to be looked up in the slots (an atom that came from
+        another rank). Returns the film states dropped: pairs of an atom still owned here
+        that are no longer candidates."""
+        sc = self.law.cutoff
+        while True:
+            n, ci, cj = find_pairs(X, R, T, nlocal, ntot, 1.5 * sc + self._skin, wall_z,
+                                   self.wall_z is not None, self._cap)
+            if n >= 0:
+                break
+            self._cap *= 4
+        keys = pair_keys(T, nlocal, ci, cj)
+        rows = np.zeros((len(keys), self.law.nfields))
+        rows[:, C_V0] = 1.0
+        last = np.zeros(len(keys))
+        fresh = np.ones(len(keys), np.bool_)
+        old_keys, carried = self._keys, np.zeros(len(self._keys), np.bool_)
+        for shift in (0, 2):  # the whole key, then the two tags alone
+            if not (len(old_keys) and fresh.any()):
+                break
+            old, new = old_keys >> shift, keys[fresh] >> shift
+            order = np.argsort(old)
+            at = order[np.minimum(np.searchsorted(old[order], new), len(order) - 1)]
+            hit = old[at] == new
+            into = np.flatnonzero(fresh)[hit]
+            rows[into], last[into] = self._rows[at[hit]], self._last[at[hit]]
+            carried[at[hit]] = True
+            fresh[into] = False
+        lost = ~carried & (self._rows[:, 0] != OUT)
+        if lost.any():  # a pair still in the list (the other image's copy) or that left with its atoms is not dropped
+            lost[lost] = ~np.isin(old_keys[lost] >> 2, keys >> 2)
+            owned = T[:nlocal]
+            lo, hi = old_keys[lost] >> 33, (old_keys[lost] >> 2) & ((1 << 31) - 1)
+            lost[lost] = np.isin(lo, owned) | np.isin(hi, owned)
+        self._ci, self._cj, self._keys, self._rows, self._last, self._fresh = ci, cj, keys, rows, last, fresh
+        self._tags, self._xref = T[:ntot].copy(), X[:ntot].copy()
+        self.counters.lists += 1
+        return int(np.count_nonzero(lost))
+
+    def _near_faces(self, X, nlocal, ntot, within):
+        """The atoms near a face of this rank's sub-domain (lammps_step.near_faces)."""
+        lmp = self.lmp
+        if lmp.extract_global("triclinic"):  # (no sub-domain box: every atom)
+            return np.ones(ntot, np.bool_)
+        interior = np.array([g > 1 or p for g, p in zip(lmp.extract_global("procgrid"),
+                                                         lmp.extract_global("periodicity"))])
+        lo, hi = np.array(lmp.extract_global("sublo")), np.array(lmp.extract_global("subhi"))
+        return near_faces(X, nlocal, ntot, lo, hi, interior, within)
+
     def _callback(self, caller, ntimestep, nlocal, tag, x, f):
         t0 = time.perf_counter()
         lmp = self.lmp
-        nghost = lmp.extract_global("nghost")
-        ntot = nlocal + nghost
+        ntot = nlocal + lmp.extract_global("nghost")
         X = lmp.numpy.extract_atom("x", nelem=ntot, dim=3)
         V = lmp.numpy.extract_atom("v", nelem=ntot, dim=3)
         R = lmp.numpy.extract_atom("radius", nelem=ntot)
         T = lmp.numpy.extract_atom("id", nelem=ntot)
-        store = lmp.numpy.extract_atom(f"d2_{self.fix_id}", nelem=nlocal, dim=1 + self.slots * self.width)
+        store = lmp.numpy.extract_atom(f"d2_{self.fix_id}", nelem=nlocal, dim=self.columns)
         dt = lmp.extract_global("dt")
         sc = self.law.cutoff
-        vmax = max_speed(V, ntot)
+        vmax = max_speed(X, V, ntot)
+        if not vmax >= 0.0:
+            bad = ~(np.isfinite(X[:ntot]).all(axis=1) & np.isfinite(V[:ntot]).all(axis=1))
+            raise FloatingPointError(f"LAMMPS passed a non-finite position or velocity (atom id "
+                                     f"{int(T[np.argmax(bad)])}) at step {ntimestep}: the run has blown up "
+                                     f"(time step too large for the contacts?)")
         reach = sc + min(2.0 * vmax * dt + 0.05 * sc, 0.5 * sc)
         wall_z = 0.0 if self.wall_z is None else self.wall_z
+        c = self.counters
+        replay = ntimestep == self._last_step  # setup of a following run: the last forces again
         if self._list_stale(T[:ntot], X[:ntot]):
-            while True:
-                n, self._ci, self._cj = find_pairs(X, R, T, nlocal, ntot, 1.5 * sc + self._skin, wall_z,
-                                                   self.wall_z is not None, self._cap)
-                if n >= 0:
-                    break
-                self._cap *= 4
-            self._tags, self._xref = T[:ntot].copy(), X[:ntot].copy()
-            self.counters.lists += 1
-        pi, pj, gap, vn, nrm = geometry(X, V, R, T, self._ci, self._cj, wall_z, reach)
-        n = len(pi)
-        nf = self.law.nfields
-        rows = np.empty((n, nf))
-        last = np.empty(n)
-        found = np.empty(n, dtype=np.bool_)
-        dropped = gather_rows(store, self.slots, nf, T, pi, pj, rows, last, found)
-        ti = T[pi].astype(np.int64)
-        tj = np.where(pj >= 0, T[np.maximum(pj, 0)], -1).astype(np.int64)
-        if ntimestep == self._last_step:  # setup of a following run: the last forces again
-            force = np.where(found, last, 0.0)
-        else:
-            gap_half = gap + 0.5 * vn * dt
-            if n == 0:
-                force, status, keep, failed = (np.zeros(0), np.zeros(0, np.int64), np.zeros(0, np.bool_),
-                                               np.zeros(0, np.bool_))
-            else:
-                force, status, keep, failed = self._step_law(ti, tj, gap_half, vn, dt, rows, found)
-            c = self.counters
+            c.dropped += self._rebuild(X, R, T, nlocal, ntot, wall_z)
+        ci, cj, rows, last = self._ci, self._cj, self._rows, self._last
+        m = len(ci)
+        nrm, gap, vn, force = np.empty((m, 3)), np.empty(m), np.empty(m), np.empty(m)
+        status, entered = np.empty(m, np.int64), np.empty(m, np.bool_)
+        previous = -1.0 if self._last_step is None else float(self._last_step)
+        t1 = time.perf_counter()
+        c.recovered += self._advance(X, V, R, T, store, self.slots, nlocal, ci, cj, wall_z, reach, dt, replay,
+                                     previous, *self._law_args, rows, last, self._fresh, gap, vn, nrm, force,
+                                     status, entered)
+        c.advance_seconds += time.perf_counter() - t1
+        if (status == BAD_PAIR).any():
+            k = int(np.argmax(status == BAD_PAIR))
+            ta, tb = int(T[ci[k]]), (-1 if cj[k] < 0 else int(T[cj[k]]))
+            raise ValueError(f"the law cannot step the pair of atom ids {ta} and {tb}: an id beyond the "
+                             f"law's {len(self.law.law.particles)} particles, or two fixed or two rigid bodies")
+        near = self._near_faces(X, nlocal, ntot, 4.0 * vmax * dt + reach)
+        stepped, full, dropped, flagged = store_back(store, self.slots, T, nlocal, ci, cj, rows, last, nrm, force,
+                                                     status, near, f, float(ntimestep), replay)
+        if not replay:
             c.steps += 1
-            c.pair_steps += n
+            c.pair_steps += stepped
             c.dropped += dropped
-            c.no_slot += scatter_rows(store, self.slots, nf, T, nlocal, pi, pj, rows, force, keep)
-            if failed.any():
-                c.flagged += int(failed.sum())
-                c.status_seen.update(int(s) for s in np.unique(status[failed]))
+            c.no_slot += full
+            if flagged:
+                c.flagged += flagged
+                sel = (status >= 0) & ((status & (SUBSTEP_LIMIT | NONFINITE)) != 0)
+                c.status_seen.update(int(s) for s in np.unique(status[sel]))
             if self.observer is not None:
-                primary = (pj < nlocal) | (ti < tj)
-                self.observer(Pairs(ti, tj, gap_half, vn, force, status, keep & ~found, primary))
+                sel = status >= 0
+                pi, pj = ci[sel], cj[sel]
+                ti = T[pi].astype(np.int64)
+                tj = np.where(pj >= 0, T[np.maximum(pj, 0)], -1).astype(np.int64)
+                self.observer(Pairs(ti, tj, gap[sel], vn[sel], force[sel], status[sel], entered[sel],
+                                    (pj < nlocal) | (ti < tj)))
             self._last_step = ntimestep
-        add_forces(f, nlocal, pi, pj, nrm, force)
-        self.counters.seconds += time.perf_counter() - t0
+        c.seconds += time.perf_counter() - t0
 
     def summary(self) -> dict:
         """Counters of this rank as a dict (JSON-ready)."""
         c = self.counters
         return {"steps": c.steps, "pair_steps": c.pair_steps, "lists": c.lists, "dropped": c.dropped,
+                "recovered": c.recovered,
                 "no_slot": c.no_slot, "flagged": c.flagged, "status_seen": sorted(c.status_seen),
-                "callback_s": round(c.seconds, 4)}
+                "callback_s": round(c.seconds, 4), "advance_s": round(c.advance_seconds, 4)}
 

@@ -1,16 +1,18 @@
 """A small wet collision run in LAMMPS for tests/test_lammps.py, run by ``mpiexec -n 1`` and ``-n 2``.
 
-    mpiexec -n 2 python tests/lammps_mpi_case.py OUT.npy
+    mpiexec -n 2 python tests/lammps_mpi_case.py OUT.npy [SORT]
 
 24 glass beads (radius 0.5 mm) in 10 cSt silicone oil on a 4 x 2 x 3 grid,
 with seeded random velocities of 0.1-0.3 m/s and gravity, collide with each
-other and with the wall ``z = 0`` across the middle of the box, where two ranks
-split it, while all drift along x at 2 m/s through the box, periodic in x: pairs
+other and with the wall ``z = 0``, while all drift along x at 2 m/s through the
+box, periodic in x, which the ranks split along x (``processors * 1 1``): pairs
 in the film cross the ranks' boundary (an atom migrates) and the periodic face
 (an atom is re-imaged); a 25th bead crosses the ranks' boundary in the film of
-the wall, so that its state is taken from the slots on the second rank. Each rank prints its coupling counters (a JSON line);
-rank 0 writes the positions and velocities by atom id (``OUT.npy``: rows id-1,
-columns x y z vx vy vz).
+the wall, so that its state is taken from the slots on the second rank. LAMMPS
+sorts its atoms every ``SORT`` steps (``atom_modify sort``; default 0, never).
+Each rank prints its coupling counters and whether its atoms are in id order (a JSON line); rank 0 writes the
+positions and velocities by atom id (``OUT.npy``: rows id-1, columns x y z vx
+vy vz).
 """
 
 from __future__ import annotations
@@ -29,7 +31,7 @@ from ehdcollide.io.params import fluid, material
 R, CUTOFF, STEPS, DRIFT = 0.5e-3, 20e-6, 2000, 2.0
 
 
-def main(out):
+def main(out, sort=0):
     glass, oil = material("glass"), fluid("silicone-oil-10cSt")
     law = WetContact(Particles(radius=np.full(25, R), E=glass.E, nu=glass.nu, density=glass.density),
                      oil.viscosity, CUTOFF, roughness=0.0, wall=dict(E=math.inf, nu=glass.nu))
@@ -46,7 +48,8 @@ def main(out):
     v = np.vstack([v, [DRIFT, 0.0, -0.02]])
     lmp = open_lammps()
     L = 4 * pitch
-    lmp.commands_list(["units si", "atom_style sphere", "boundary p f f", "atom_modify map array", "processors * 1 1",
+    lmp.commands_list(["units si", "atom_style sphere", "boundary p f f", f"atom_modify map array sort {sort} {2 * R}",
+                       "processors * 1 1",
                        f"region box block 0 {L} 0 {L} 0 {L}", "create_box 1 box"])
     lmp.create_atoms(len(x), list(range(1, len(x) + 1)), [1] * len(x), x.ravel().tolist(), v.ravel().tolist())
     skin = 0.1 * R
@@ -61,11 +64,14 @@ def main(out):
     xs = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(-1, 3)
     vs = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(-1, 3)
     rank = lmp.extract_setting("world_rank")
-    print(json.dumps({"rank": rank, "grid": lmp.extract_global("procgrid"), **coupling.summary()}), flush=True)
+    ids = lmp.numpy.extract_atom("id", nelem=lmp.extract_global("nlocal"))
+    in_order = bool(np.all(ids[1:] > ids[:-1]))
+    print(json.dumps({"rank": rank, "grid": lmp.extract_global("procgrid"), "ids_in_order": in_order,
+                      **coupling.summary()}), flush=True)
     lmp.close()
     if rank == 0:
         np.save(out, np.hstack([xs, vs]))
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
+    main(sys.argv[1], *map(int, sys.argv[2:]))

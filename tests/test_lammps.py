@@ -54,29 +54,41 @@ def test_two_body_restitution_matches_collide(wall, fluid, velocity):
     assert out["restitution_lammps"] == pytest.approx(out["restitution_collide"], abs=1e-3)
 
 
-def test_two_mpi_ranks_give_the_trajectory_of_one(tmp_path):
+def _mpi_case(tmp_path, ranks, sort=0):
+    """Run tests/lammps_mpi_case.py on ``ranks`` ranks: (positions and velocities, the ranks' counters)."""
     mpiexec = Path(sys.executable).parent / "mpiexec"
     if not mpiexec.exists():
         pytest.skip(f"no mpiexec next to {sys.executable} (the mpich wheel puts one there)")
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), NUMBA_NUM_THREADS="1")
-    run = {}
-    for n in (1, 2):
-        out = tmp_path / f"run{n}.npy"
-        done = subprocess.run([str(mpiexec), "-n", str(n), sys.executable, str(ROOT / "tests" / "lammps_mpi_case.py"),
-                               str(out)], env=env, capture_output=True, text=True, timeout=300)
-        assert done.returncode == 0, done.stderr[-2000:]
-        ranks = [json.loads(m) for m in re.findall(r"\{[^{}]*\}", done.stdout)]  # lines of ranks may interleave
-        assert len(ranks) == n
-        run[n] = np.load(out), ranks
-    (s1, r1), (s2, r2) = run[1], run[2]
+    out = tmp_path / f"run{ranks}-{sort}.npy"
+    done = subprocess.run([str(mpiexec), "-n", str(ranks), sys.executable, str(ROOT / "tests" / "lammps_mpi_case.py"),
+                           str(out), str(sort)], env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    counters = [json.loads(m) for m in re.findall(r"\{[^{}]*\}", done.stdout)]  # lines of ranks may interleave
+    assert len(counters) == ranks
+    assert all(r["flagged"] == 0 and r["dropped"] == 0 and r["no_slot"] == 0 for r in counters)
+    return np.load(out), counters
+
+
+def _same_trajectory(s1, s2, what):
+    dx = np.abs(s1[:, :3] - s2[:, :3]).max()
+    dv = np.abs(s1[:, 3:] - s2[:, 3:]).max()
+    assert dx < 1e-12 and dv < 1e-9, f"{what}: positions differ by {dx:.3g} m, velocities by {dv:.3g} m/s"
+
+
+def test_two_mpi_ranks_give_the_trajectory_of_one(tmp_path):
+    (s1, r1), (s2, r2) = _mpi_case(tmp_path, 1), _mpi_case(tmp_path, 2)
     # both ranks had pairs of their own, and as many pair steps in all as the single rank
     # (or more: a pair across the boundary is stepped on both sides)
     assert all(r["pair_steps"] > 0 for r in r2)
     assert sum(r["pair_steps"] for r in r2) >= r1[0]["pair_steps"] > 100
-    assert all(r["flagged"] == 0 and r["dropped"] == 0 and r["no_slot"] == 0 for r in r1 + r2)
     # pairs in the film crossed the ranks' boundary: their states came from the per-atom slots
     # (without them the run on 2 ranks departs from the run on 1 by ~6e-3 m/s)
     assert all(r["grid"] == [2, 1, 1] for r in r2) and sum(r["recovered"] for r in r2) > 0
-    dx = np.abs(s1[:, :3] - s2[:, :3]).max()
-    dv = np.abs(s1[:, 3:] - s2[:, 3:]).max()
-    assert dx < 1e-12 and dv < 1e-9, f"1 vs 2 ranks: positions differ by {dx:.3g} m, velocities by {dv:.3g} m/s"
+    _same_trajectory(s1, s2, "1 vs 2 ranks")
+
+
+def test_pair_states_survive_lammps_sorting_its_atoms(tmp_path):
+    (s0, r0), (s1, r1) = _mpi_case(tmp_path, 1), _mpi_case(tmp_path, 1, sort=50)
+    assert r0[0]["ids_in_order"] and not r1[0]["ids_in_order"]  # the sorts reordered the atoms
+    _same_trajectory(s0, s1, "sorted every 50 steps vs never")

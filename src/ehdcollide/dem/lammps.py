@@ -267,6 +267,9 @@ class LammpsCoupling:
             lo, hi = old_keys[lost] >> 33, (old_keys[lost] >> 2) & ((1 << 31) - 1)
             lost[lost] = np.isin(lo, owned) | np.isin(hi, owned)
         self._ci, self._cj, self._keys, self._rows, self._last, self._fresh = ci, cj, keys, rows, last, fresh
+        m = len(keys)  # the per-step outputs of advance, kept (fresh pages every step cost page faults)
+        self._out = (np.empty((m, 3)), np.empty(m), np.empty(m), np.empty(m), np.empty(m, np.int64),
+                     np.empty(m, np.bool_))
         self._tags, self._xref = T[:ntot].copy(), X[:ntot].copy()
         self.counters.lists += 1
         return int(np.count_nonzero(lost))
@@ -305,9 +308,7 @@ class LammpsCoupling:
         if self._list_stale(T[:ntot], X[:ntot]):
             c.dropped += self._rebuild(X, R, T, nlocal, ntot, wall_z)
         ci, cj, rows, last = self._ci, self._cj, self._rows, self._last
-        m = len(ci)
-        nrm, gap, vn, force = np.empty((m, 3)), np.empty(m), np.empty(m), np.empty(m)
-        status, entered = np.empty(m, np.int64), np.empty(m, np.bool_)
+        nrm, gap, vn, force, status, entered = self._out
         previous = -1.0 if self._last_step is None else float(self._last_step)
         t1 = time.perf_counter()
         c.recovered += self._advance(X, V, R, T, store, self.slots, nlocal, ci, cj, wall_z, reach, dt, replay,

@@ -253,7 +253,7 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rt
     return True, Se * Sc, Sc * (Ve / Se / k) ** (2.0 / 3.0), Ve * v0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
     """Write the row of a film pair stepped by :func:`_fast_step`; ``(force, status, 1)``."""
     if phase == LAT:
@@ -270,26 +270,38 @@ def _separation(phase, h, A, ha):
     return ha - A if phase == SOLID else h - A
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
               max_sub):
     """One pair over one DEM step (SI); updates its state ``row`` (:mod:`ehdcollide.dem.pairs`) in place.
     Returns ``(force, status, sub-steps)``.
 
     ``pcav`` (Pa, ``-inf``: none): the cavitation pressure, made dimensionless with the pair's own
-    scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start)."""
+    scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start).
+
+    Inlined into its caller (``inline="always"``): a pair that stays out or takes the fast path
+    (:func:`_fast_step`) costs no call with the row as argument (a call took about as long as the
+    fast path itself, ``benchmarks/bench_law_dense.py``); the others go on in :func:`_full_step`."""
     phase = int(row[0])
-    h, A, v0, ssw = row[1], row[2], row[3], row[4]
-    hsub, onset, gnext = row[5], row[6], row[7]
     if phase == OUT and gap > Sc and (v <= 0.0 or gap - v * dt >= Sc):  # stays out: no force
         row[1], row[2] = gap, 0.0
         return 0.0, OUT_OF_RANGE, 0
     if phase == LAT or phase == RIGID:  # the fast path
-        S = h - A + (gap - gnext if follow else 0.0)
-        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw,
+        A, v0 = row[2], row[3]
+        S = row[1] - A + (gap - row[7] if follow else 0.0)
+        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4],
                                     pcav * Sc * Sc / (eta * v0 * R), rtol, rigid_tol, follow)
         if ok:
-            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, ssw, hsub, onset)
+            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])
+    return _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub)
+
+
+@njit(cache=True, error_model="numpy")
+def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub):
+    """:func:`pair_step` of a pair that does not take the fast path: the phases within the step."""
+    phase = int(row[0])
+    h, A, v0, ssw = row[1], row[2], row[3], row[4]
+    hsub, onset, gnext = row[5], row[6], row[7]
     x = np.empty(3)
     V = v  # m/s, approach velocity
     t_left = dt

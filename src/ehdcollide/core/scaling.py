@@ -31,8 +31,8 @@ def stokes(m, v0, eta, R):
 
 
 def elasticity(eta, v0, R, E, S0):
-    """``eps = 4 eta v0 R*^1.5 / (pi E* S0^2.5)`` (eq. 29), SI inputs."""
-    return 4.0 * eta * v0 * R**1.5 / (math.pi * E * S0**2.5)
+    """``eps = 4 eta v0 R*^1.5 / (pi E* S0^2.5)`` (eq. 29), SI inputs (``**0.5``: compiled, a ``sqrt``)."""
+    return 4.0 * eta * v0 * R * R**0.5 / (math.pi * E * S0 * S0 * S0**0.5)
 
 
 def force_scale(eta, v0, R, S0):
@@ -43,6 +43,11 @@ def force_scale(eta, v0, R, S0):
 def stiffness(eps):
     """``k`` in the dimensionless Hertz force ``F_e = k alpha^(3/2)`` (eq. 10)."""
     return 8.0 / (9.0 * math.pi**2 * eps)
+
+
+def inverse_stiffness(eps):
+    """``1/k = 9 pi^2 eps / 8`` (eq. 10), without a division."""
+    return 9.0 * math.pi**2 / 8.0 * eps
 
 
 def initial_deformation(eps):

@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from ehdcollide.core import outcome
-from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
+from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, inverse_stiffness, stiffness, stokes
 from ehdcollide.dem import solid
 from ehdcollide.dem.batch import END_TOL
 from ehdcollide.dem.pairs import LAT, OUT, RIGID, SOLID
@@ -163,7 +163,24 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0
     return dA, hsub
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
+def pow_two_thirds(x, y):
+    """``x^(2/3)`` (``x > 0``) from ``y``, a guess within 1 % of it, by Halley's iteration on
+    ``y^3 = x^2`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the
+    last one leaving a rounding of ``y``); ``x**(2/3)`` (``pow``, four times as long) otherwise."""
+    c = x * x
+    for _ in range(3):
+        y3 = y * y * y
+        d = y3 - c
+        if not abs(d) < 0.03 * c:
+            break
+        y -= y * d / (y3 + y3 + c)
+        if abs(d) < 6e-6 * c:
+            return y
+    return x ** (2.0 / 3.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _rigid_taylor(S, V, c, ssw, T, rtol):
     """One step ``T`` of the rigid film, eq. (7) with suction from ``ssw`` (dimensionless).
 
@@ -194,13 +211,13 @@ def _floored(S, V, pic):
     return V < 0.0 and pic * S * S > 3.0 * V
 
 
-@njit(cache=True, error_model="numpy", fastmath={"afn"})
-def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rtol, tol, follow):
+@njit(cache=True, inline="always", error_model="numpy")
+def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
     """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
 
     RIGID (separating): the rigid film with its suction, by
-    :func:`_rigid_taylor`, only where the cavitation floor ``pic`` is not
-    reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
+    :func:`_rigid_taylor`, only where the cavitation floor (``pcav``, Pa,
+    ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
     only grows along a separation, so then nowhere in between; where it is,
     the RODAS sub-steps take the step). LAT, approaching, with a deformation
     small against the gap: to first order in ``a = alpha/S`` the LAT film force
@@ -216,41 +233,55 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rt
     manifold, ``alpha = (V/(S k))^(2/3)``. Both only inside the range less its
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
+
+    Speed (it is most pair-steps of a dense bed): inlined into :func:`pair_step`,
+    no ``pow`` (:func:`pow_two_thirds` from the deformation the pair has; the
+    ``exp`` only where the share matters for ``tol``), divisions by the pair's
+    values only, the rigid step's arithmetic as in :func:`_full_step` (the force
+    the same to the last bit).
     """
-    t0 = Sc / v0
-    Sd, V, T = S / Sc, v / v0, dt / t0
+    Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
         return False, S, A, v
-    St = stokes(m, v0, eta, R)
     if phase == RIGID:
         if v > 0.0:  # approaching again: back to the film (not a slow change)
             return False, S, A, v
+        pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
         if _floored(Sd, V, pic):
             return False, S, A, v
-        ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / St, ssw / Sc, T, rtol)
+        ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / stokes(m, v0, eta, R), ssw / Sc, T, rtol)
         if not (ok and Se <= 1.0 - w and Se > 0.0) or _floored(Se, Ve, pic):
             return False, S, A, v
         return True, Se * Sc, 0.0, Ve * v0
     if not (v > 0.0 and S > 2.0 * ha):
         return False, S, A, v
-    k = stiffness(elasticity(eta, v0, R, E, Sc))
-    F = V / Sd
-    Aq = (F / k) ** (2.0 / 3.0)
-    a = Aq / Sd
-    lamT = 1.5 * V * T / (ck * Aq)
-    est = ck * a * (1.0 + (2.0 / 3.0) * abs(1.0 - 1.0 / (St * V)))
+    c = 1.0 / stokes(m, v0, eta, R)
+    ik = inverse_stiffness(elasticity(eta, v0, R, E, Sc))
+    iSd = 1.0 / Sd
+    q = V * iSd * ik  # F/k, F = V/S the rigid force (eq. 7)
+    iq = 1.0 / q
+    a0 = A / Sc
+    rel = a0 * math.sqrt(a0) * iq - 1.0  # the film force's deviation from the manifold's, k a0^1.5/F - 1
+    Aq = pow_two_thirds(q, a0 * (1.0 - (2.0 / 3.0) * rel))  # (a0 is Aq to first order in rel)
+    z = Aq * iq
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c / V))
     if not est <= tol:
         return False, S, A, v
-    lag = abs(k * (A / Sc) ** 1.5 - F) / F  # the film force's deviation from the manifold's
-    if follow:  # the share _follow_deformation leaves of it
-        lag *= (1.0 - math.exp(-lamT)) / lamT
-    est += lag / max(lamT, 1.0)
+    if follow:  # the share _follow_deformation leaves of it, (1 - exp(-lamT))/lamT < 1/lamT
+        lag = abs(rel) / (max(lamT, 1.0) * lamT)
+        if not est + lag <= tol:  # (below tol without the factor: so with it)
+            lag *= 1.0 - math.exp(-lamT)
+    else:
+        lag = abs(rel) / max(lamT, 1.0)
+    est += lag
     if not est <= tol:
         return False, S, A, v
-    ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / St, 0.0, T, rtol)
+    ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    return True, Se * Sc, Sc * (Ve / Se / k) ** (2.0 / 3.0), Ve * v0
+    qe = Ve * ik / Se  # (Ve/Se)/k at the end
+    return True, Se * Sc, Sc * pow_two_thirds(qe, Aq * (1.0 + (2.0 / 3.0) * (qe * iq - 1.0))), Ve * v0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -289,8 +320,8 @@ def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, ri
     if phase == LAT or phase == RIGID:  # the fast path
         A, v0 = row[2], row[3]
         S = row[1] - A + (gap - row[7] if follow else 0.0)
-        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4],
-                                    pcav * Sc * Sc / (eta * v0 * R), rtol, rigid_tol, follow)
+        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
+                                    rigid_tol, follow)
         if ok:
             return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])
     return _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub)

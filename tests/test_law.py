@@ -347,3 +347,19 @@ def test_fast_path_forces_within_its_tolerance():
         gap = gap - v * dt
     assert min(fast.values()) > 100
     assert np.mean(subs[5:]) < 5.2
+
+
+def test_cube_root_of_the_fast_path_matches_cbrt():
+    # Halley's iteration from a guess: within 3 roundings of cbrt(n/d) for guesses up to
+    # 1 % off (two steps); from a bad guess (0, NaN, 50 % off) it is (n/d)**(1/3), pow
+    from ehdcollide.dem.kernel import cube_root
+
+    rng = np.random.default_rng(5)
+    n, d = 10.0 ** rng.uniform(-30, 10, 2000), 10.0 ** rng.uniform(-8, 8, 2000)
+    exact = np.cbrt(n / d)
+    for off in (1e-9, 1e-6, 1e-4, 1e-2, -1e-2):
+        got = np.array([cube_root(a, b, y) for a, b, y in zip(n, d, exact * (1.0 + off))])
+        assert np.max(np.abs(got / exact - 1.0)) < 7e-16, off
+    for guess in (0.0, math.nan, 1.5):
+        got = np.array([cube_root(a, b, guess * y) for a, b, y in zip(n, d, exact)])
+        assert np.array_equal(got, [math.pow(a / b, 1.0 / 3.0) for a, b in zip(n, d)]), guess

@@ -31,8 +31,8 @@ def stokes(m, v0, eta, R):
 
 
 def elasticity(eta, v0, R, E, S0):
-    """``eps = 4 eta v0 R*^1.5 / (pi E* S0^2.5)`` (eq. 29), SI inputs (``**0.5``: compiled, a ``sqrt``)."""
-    return 4.0 * eta * v0 * R * R**0.5 / (math.pi * E * S0 * S0 * S0**0.5)
+    """``eps = 4 eta v0 R*^1.5 / (pi E* S0^2.5)`` (eq. 29), SI inputs."""
+    return 4.0 * eta * v0 * R**1.5 / (math.pi * E * S0**2.5)
 
 
 def force_scale(eta, v0, R, S0):

@@ -163,21 +163,25 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0
     return dA, hsub
 
 
+#: eq. (29) for the fast path, compiled with ``afn``: ``R**1.5`` and ``S0**2.5`` by ``sqrt`` (``pow`` takes
+#: four times as long), as the fast path had it when it was compiled with ``afn`` itself.
+_elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
+
+
 @njit(cache=True, inline="always", error_model="numpy")
-def pow_two_thirds(x, y):
-    """``x^(2/3)`` (``x > 0``) from ``y``, a guess within 1 % of it, by Halley's iteration on
-    ``y^3 = x^2`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the
-    last one leaving a rounding of ``y``); ``x**(2/3)`` (``pow``, four times as long) otherwise."""
-    c = x * x
+def cube_root(n, d, y):
+    """``(n/d)^(1/3)`` (``n, d > 0``) from ``y``, a guess within 1.5 % of it, by Halley's iteration on
+    ``d y^3 = n`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the last
+    one leaving a rounding of ``y``); by ``pow`` (four times as long) otherwise."""
     for _ in range(3):
-        y3 = y * y * y
-        d = y3 - c
-        if not abs(d) < 0.03 * c:
+        y3 = d * y * y * y
+        r = y3 - n
+        if not abs(r) < 0.05 * n:
             break
-        y -= y * d / (y3 + y3 + c)
-        if abs(d) < 6e-6 * c:
+        y -= y * r / (y3 + y3 + n)
+        if abs(r) < 6e-6 * n:
             return y
-    return x ** (2.0 / 3.0)
+    return (n / d) ** (1.0 / 3.0)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -234,11 +238,12 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
 
-    Speed (it is most pair-steps of a dense bed): inlined into :func:`pair_step`,
-    no ``pow`` (:func:`pow_two_thirds` from the deformation the pair has; the
-    ``exp`` only where the share matters for ``tol``), divisions by the pair's
-    values only, the rigid step's arithmetic as in :func:`_full_step` (the force
-    the same to the last bit).
+    Speed (most pair-steps of a dense bed take it): inlined into
+    :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
+    deformation the pair carries (to second order in ``rel``, resp. in the
+    change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
+    ``exp`` only where the share decides; the rigid steps' arithmetic as
+    before (their forces the same to the last bit).
     """
     Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
@@ -256,32 +261,32 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     if not (v > 0.0 and S > 2.0 * ha):
         return False, S, A, v
     c = 1.0 / stokes(m, v0, eta, R)
-    ik = inverse_stiffness(elasticity(eta, v0, R, E, Sc))
-    iSd = 1.0 / Sd
-    q = V * iSd * ik  # F/k, F = V/S the rigid force (eq. 7)
-    iq = 1.0 / q
+    ik = inverse_stiffness(_elasticity_afn(eta, v0, R, E, Sc))  # 1/k
+    iSd, iV = 1.0 / Sd, 1.0 / V
+    Vk = V * ik
+    iq = Sd / Vk  # 1/q, q = F/k with F = V/S the rigid force (eq. 7)
     a0 = A / Sc
     rel = a0 * math.sqrt(a0) * iq - 1.0  # the film force's deviation from the manifold's, k a0^1.5/F - 1
-    Aq = pow_two_thirds(q, a0 * (1.0 - (2.0 / 3.0) * rel))  # (a0 is Aq to first order in rel)
+    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - rel * (2.0 / 3.0 - 5.0 / 9.0 * rel)))  # q^(2/3), from a0
     z = Aq * iq
     lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
-    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c / V))
+    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c * iV))
     if not est <= tol:
         return False, S, A, v
+    room = (tol - est) * max(lamT, 1.0)  # what is left of tol for the deviation, times max(lamT, 1)
     if follow:  # the share _follow_deformation leaves of it, (1 - exp(-lamT))/lamT < 1/lamT
-        lag = abs(rel) / (max(lamT, 1.0) * lamT)
-        if not est + lag <= tol:  # (below tol without the factor: so with it)
-            lag *= 1.0 - math.exp(-lamT)
-    else:
-        lag = abs(rel) / max(lamT, 1.0)
-    est += lag
-    if not est <= tol:
+        room *= lamT
+        if abs(rel) > room:  # (within it without the factor: so with it)
+            rel *= 1.0 - math.exp(-lamT)
+    if not abs(rel) <= room:
         return False, S, A, v
     ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    qe = Ve * ik / Se  # (Ve/Se)/k at the end
-    return True, Se * Sc, Sc * pow_two_thirds(qe, Aq * (1.0 + (2.0 / 3.0) * (qe * iq - 1.0))), Ve * v0
+    Vek = Ve * ik
+    dq = Ve * Sd * iV / Se - 1.0  # the relative change of q over the step
+    Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
+    return True, Se * Sc, Sc * Ae, Ve * v0
 
 
 @njit(cache=True, inline="always", error_model="numpy")

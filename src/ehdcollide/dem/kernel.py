@@ -20,7 +20,7 @@ import numpy as np
 from numba import njit, prange
 
 from ehdcollide.core import outcome
-from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
+from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, inverse_stiffness, stiffness, stokes
 from ehdcollide.dem import solid
 from ehdcollide.dem.batch import END_TOL
 from ehdcollide.dem.pairs import LAT, OUT, RIGID, SOLID
@@ -163,7 +163,28 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0
     return dA, hsub
 
 
-@njit(cache=True, error_model="numpy")
+#: eq. (29) for the fast path, compiled with ``afn``: ``R**1.5`` and ``S0**2.5`` by ``sqrt`` (``pow`` takes
+#: four times as long), as the fast path had it when it was compiled with ``afn`` itself.
+_elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def cube_root(n, d, y):
+    """``(n/d)^(1/3)`` (``n, d > 0``) from ``y``, a guess within 1.5 % of it, by Halley's iteration on
+    ``d y^3 = n`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the last
+    one leaving a rounding of ``y``); by ``pow`` (four times as long) otherwise."""
+    for _ in range(3):
+        y3 = d * y * y * y
+        r = y3 - n
+        if not abs(r) < 0.05 * n:
+            break
+        y -= y * r / (y3 + y3 + n)
+        if abs(r) < 6e-6 * n:
+            return y
+    return (n / d) ** (1.0 / 3.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def _rigid_taylor(S, V, c, ssw, T, rtol):
     """One step ``T`` of the rigid film, eq. (7) with suction from ``ssw`` (dimensionless).
 
@@ -194,13 +215,13 @@ def _floored(S, V, pic):
     return V < 0.0 and pic * S * S > 3.0 * V
 
 
-@njit(cache=True, error_model="numpy", fastmath={"afn"})
-def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rtol, tol, follow):
+@njit(cache=True, inline="always", error_model="numpy")
+def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
     """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
 
     RIGID (separating): the rigid film with its suction, by
-    :func:`_rigid_taylor`, only where the cavitation floor ``pic`` is not
-    reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
+    :func:`_rigid_taylor`, only where the cavitation floor (``pcav``, Pa,
+    ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
     only grows along a separation, so then nowhere in between; where it is,
     the RODAS sub-steps take the step). LAT, approaching, with a deformation
     small against the gap: to first order in ``a = alpha/S`` the LAT film force
@@ -216,44 +237,59 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pic, rt
     manifold, ``alpha = (V/(S k))^(2/3)``. Both only inside the range less its
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
+
+    Speed (most pair-steps of a dense bed take it): inlined into
+    :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
+    deformation the pair carries (to second order in ``rel``, resp. in the
+    change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
+    ``exp`` only where the share decides; the rigid steps' arithmetic as
+    before (their forces the same to the last bit).
     """
-    t0 = Sc / v0
-    Sd, V, T = S / Sc, v / v0, dt / t0
+    Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
         return False, S, A, v
-    St = stokes(m, v0, eta, R)
     if phase == RIGID:
         if v > 0.0:  # approaching again: back to the film (not a slow change)
             return False, S, A, v
+        pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
         if _floored(Sd, V, pic):
             return False, S, A, v
-        ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / St, ssw / Sc, T, rtol)
+        ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / stokes(m, v0, eta, R), ssw / Sc, T, rtol)
         if not (ok and Se <= 1.0 - w and Se > 0.0) or _floored(Se, Ve, pic):
             return False, S, A, v
         return True, Se * Sc, 0.0, Ve * v0
     if not (v > 0.0 and S > 2.0 * ha):
         return False, S, A, v
-    k = stiffness(elasticity(eta, v0, R, E, Sc))
-    F = V / Sd
-    Aq = (F / k) ** (2.0 / 3.0)
-    a = Aq / Sd
-    lamT = 1.5 * V * T / (ck * Aq)
-    est = ck * a * (1.0 + (2.0 / 3.0) * abs(1.0 - 1.0 / (St * V)))
+    c = 1.0 / stokes(m, v0, eta, R)
+    ik = inverse_stiffness(_elasticity_afn(eta, v0, R, E, Sc))  # 1/k
+    iSd, iV = 1.0 / Sd, 1.0 / V
+    Vk = V * ik
+    iq = Sd / Vk  # 1/q, q = F/k with F = V/S the rigid force (eq. 7)
+    a0 = A / Sc
+    rel = a0 * math.sqrt(a0) * iq - 1.0  # the film force's deviation from the manifold's, k a0^1.5/F - 1
+    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - rel * (2.0 / 3.0 - 5.0 / 9.0 * rel)))  # q^(2/3), from a0
+    z = Aq * iq
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c * iV))
     if not est <= tol:
         return False, S, A, v
-    lag = abs(k * (A / Sc) ** 1.5 - F) / F  # the film force's deviation from the manifold's
-    if follow:  # the share _follow_deformation leaves of it
-        lag *= (1.0 - math.exp(-lamT)) / lamT
-    est += lag / max(lamT, 1.0)
-    if not est <= tol:
+    room = (tol - est) * max(lamT, 1.0)  # what is left of tol for the deviation, times max(lamT, 1)
+    if follow:  # the share _follow_deformation leaves of it, (1 - exp(-lamT))/lamT < 1/lamT
+        room *= lamT
+        if abs(rel) > room:  # (within it without the factor: so with it)
+            rel *= 1.0 - math.exp(-lamT)
+    if not abs(rel) <= room:
         return False, S, A, v
-    ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / St, 0.0, T, rtol)
+    ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    return True, Se * Sc, Sc * (Ve / Se / k) ** (2.0 / 3.0), Ve * v0
+    Vek = Ve * ik
+    dq = Ve * Sd * iV / Se - 1.0  # the relative change of q over the step
+    Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
+    return True, Se * Sc, Sc * Ae, Ve * v0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
     """Write the row of a film pair stepped by :func:`_fast_step`; ``(force, status, 1)``."""
     if phase == LAT:
@@ -270,26 +306,38 @@ def _separation(phase, h, A, ha):
     return ha - A if phase == SOLID else h - A
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
               max_sub):
     """One pair over one DEM step (SI); updates its state ``row`` (:mod:`ehdcollide.dem.pairs`) in place.
     Returns ``(force, status, sub-steps)``.
 
     ``pcav`` (Pa, ``-inf``: none): the cavitation pressure, made dimensionless with the pair's own
-    scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start)."""
+    scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start).
+
+    Inlined into its caller (``inline="always"``): a pair that stays out or takes the fast path
+    (:func:`_fast_step`) costs no call with the row as argument (a call took about as long as the
+    fast path itself, ``benchmarks/bench_law_dense.py``); the others go on in :func:`_full_step`."""
     phase = int(row[0])
-    h, A, v0, ssw = row[1], row[2], row[3], row[4]
-    hsub, onset, gnext = row[5], row[6], row[7]
     if phase == OUT and gap > Sc and (v <= 0.0 or gap - v * dt >= Sc):  # stays out: no force
         row[1], row[2] = gap, 0.0
         return 0.0, OUT_OF_RANGE, 0
     if phase == LAT or phase == RIGID:  # the fast path
-        S = h - A + (gap - gnext if follow else 0.0)
-        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw,
-                                    pcav * Sc * Sc / (eta * v0 * R), rtol, rigid_tol, follow)
+        A, v0 = row[2], row[3]
+        S = row[1] - A + (gap - row[7] if follow else 0.0)
+        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
+                                    rigid_tol, follow)
         if ok:
-            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, ssw, hsub, onset)
+            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])
+    return _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub)
+
+
+@njit(cache=True, error_model="numpy")
+def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub):
+    """:func:`pair_step` of a pair that does not take the fast path: the phases within the step."""
+    phase = int(row[0])
+    h, A, v0, ssw = row[1], row[2], row[3], row[4]
+    hsub, onset, gnext = row[5], row[6], row[7]
     x = np.empty(3)
     V = v  # m/s, approach velocity
     t_left = dt

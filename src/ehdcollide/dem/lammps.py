@@ -17,12 +17,14 @@ step and MPI rank,
    near the wall plane ``z = wall_z`` (partner -1);
 2. steps the candidates in reach in one compiled parallel pass
    (:func:`~ehdcollide.dem.lammps_step.advance`): gap, normal and approach
-   speed, the pair's film state from per-atom slots (a ``fix property/atom``
-   array that LAMMPS migrates with its atom between ranks and sorts with it),
-   the law's pair step over the LAMMPS step ``dt``;
+   speed, and the law's pair step over the LAMMPS step ``dt`` on the pair's
+   film state, a row of the coupling's table aligned with the candidate list
+   (carried over by pair key when the list is rebuilt);
 3. writes, in one serial pass (:func:`~ehdcollide.dem.lammps_step.store_back`),
    the forces, equal and opposite along the normal, into the fix's force
-   array and the states back to the slots of the owned atoms of each pair.
+   array, and the states of the pairs near a face of the rank's sub-domain to
+   per-atom slots (a ``fix property/atom`` array that LAMMPS migrates with its
+   atom between ranks), where a rank that receives the atom finds them.
 
 Positions, velocities and forces stay in LAMMPS. The callback is called after
 the drift, with positions at ``t_{n+1}`` and velocities at ``t_{n+1/2}``

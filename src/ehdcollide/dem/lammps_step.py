@@ -166,7 +166,8 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
             dz = x[q, 2] - x[p, 2]
             r = math.sqrt(dx * dx + dy * dy + dz * dz)
             g = r - radius[p] - radius[q] if r > 0.0 else math.inf
-            ex, ey, ez = dx / r, dy / r, dz / r
+            ir = 1.0 / r
+            ex, ey, ez = dx * ir, dy * ir, dz * ir
             u = (v[p, 0] - v[q, 0]) * ex + (v[p, 1] - v[q, 1]) * ey + (v[p, 2] - v[q, 2]) * ez
             sgn = 1.0 if p == a else -1.0
             nrm[k, 0], nrm[k, 1], nrm[k, 2] = sgn * ex, sgn * ey, sgn * ez

@@ -15,12 +15,14 @@ dry step needs). The contact:
   normal only) and ``fix wall/gran`` with the same model for the wall;
 * ehd: :class:`ehdcollide.dem.lammps.LammpsCoupling` with the wet law
   (:class:`ehdcollide.dem.law.WetContact`: roughness 1e-3 of the cut-off,
-  glass wall, ``follow_gap`` as in examples/lammps_settling_bed.py), no pair style.
+  glass wall, ``follow_gap`` as in examples/lammps_settling_bed.py), no pair style,
+  its pass on ``--threads`` numba threads (default 1: the native step has one core).
 
 Each run: ``--warm`` steps untimed (numba kernels load from cache, LAMMPS sets
 up), then ``--steps`` timed. Printed: steps per second of each, ``ratio`` =
 native / ehd (the wet step's cost in dry steps), the pairs in range per step
-and the shares of the wall time in the callback and in its stepping pass (geometry, slots, the law).
+and the shares of the wall time in the callback and in its stepping pass
+(geometry, the law).
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ from ehdcollide.io.params import fluid, material
 R, CUTOFF = 0.5e-3, 20e-6
 
 
-def build(lmp, n, gap, seed, wet):
+def build(lmp, n, gap, seed, wet, threads=1):
     """The settling system in ``lmp``; returns the coupling (wet) or None."""
     glass, oil = material("glass"), fluid("silicone-oil-10cSt")
     rng = np.random.default_rng(seed)
@@ -76,12 +78,12 @@ def build(lmp, n, gap, seed, wet):
     law = WetContact(Particles(radius=np.full(n, R), E=glass.E, nu=glass.nu, density=glass.density),
                      oil.viscosity, CUTOFF, wall=dict(E=glass.E, nu=glass.nu), follow_gap=True)
     lmp.command(f"comm_modify vel yes cutoff {LammpsCoupling.ghost_cutoff(R, CUTOFF, skin)}")
-    return LammpsCoupling(lmp, WetLaw(law), wall_z=0.0)
+    return LammpsCoupling(lmp, WetLaw(law), wall_z=0.0, threads=threads)
 
 
-def measure(n, gap, seed, wet, warm, steps):
+def measure(n, gap, seed, wet, warm, steps, threads=1):
     lmp = open_lammps()
-    coupling = build(lmp, n, gap, seed, wet)
+    coupling = build(lmp, n, gap, seed, wet, threads)
     lmp.command(f"run {warm}")
     c = coupling.counters if coupling else None
     s0, a0, p0 = (c.seconds, c.advance_seconds, c.pair_steps) if c else (0.0, 0.0, 0)
@@ -103,14 +105,17 @@ def main(argv=None):
     p.add_argument("--warm", type=int, default=50)
     p.add_argument("--steps", type=int, default=300)
     p.add_argument("--seed", type=int, default=3)
+    p.add_argument("--threads", type=int, default=1,
+                   help="numba threads of the wet step's pass (default 1: LAMMPS runs on one core)")
     p.add_argument("--json", action="store_true")
     args = p.parse_args(argv)
     native = measure(args.n, args.gap, args.seed, False, args.warm, args.steps)
-    ehd = measure(args.n, args.gap, args.seed, True, args.warm, args.steps)
+    ehd = measure(args.n, args.gap, args.seed, True, args.warm, args.steps, args.threads)
     out = {"steps_per_s_native": round(native["steps_per_s"], 2), "steps_per_s_ehd": round(ehd["steps_per_s"], 2),
            "ratio": round(native["steps_per_s"] / ehd["steps_per_s"], 3), "n": args.n,
            "ehd_pairs_per_step": round(ehd["pairs_per_step"], 1), "ehd_callback_share": round(ehd["callback_share"], 3),
-           "ehd_advance_share": round(ehd["advance_share"], 3), "ehd_flagged": ehd["flagged"]}
+           "ehd_advance_share": round(ehd["advance_share"], 3), "ehd_flagged": ehd["flagged"],
+           "ehd_threads": args.threads}
     print(json.dumps(out) if args.json else "\n".join(f"{k:>22}: {v}" for k, v in out.items()))
 
 

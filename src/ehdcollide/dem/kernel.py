@@ -16,7 +16,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit, prange
 
 from ehdcollide.core import outcome
@@ -55,8 +54,8 @@ def _event(phase, x0, x1, x2, f0, k, St, Aref, ya):
 
 
 @njit(cache=True, error_model="numpy")
-def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rtol, max_sub):
-    """Advance the film ``x`` (in place) over dimensionless time ``T`` in ``phase``.
+def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rtol, max_sub):
+    """Advance the film ``(X0, X1, X2)`` over dimensionless time ``T`` in ``phase``.
 
     The RODAS core (:func:`ehdcollide.solvers.rodas.attempt_one`) on the
     system ``phase`` of :mod:`ehdcollide.solvers.systems` (``pic``: the
@@ -68,11 +67,10 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rtol, max_su
     an event: the deformation has relaxed (LAT, 1), the pair has left the
     range ``S >= 1`` (RIGID, 2), the film has thinned to the roughness
     ``ln h = ya`` (LAT, 3; located by a secant on the sub-step). Returns
-    ``(time advanced, event, next sub-step, sub-steps)``; event -1: the
-    sub-step limit.
+    ``(time advanced, event, next sub-step, sub-steps, X0, X1, X2)``; event -1:
+    the sub-step limit.
     """
     fl = Aref if phase == LAT else 1.0
-    X0, X1, X2 = x[0], x[1], x[2]
     F0, F1, F2 = systems.rates_of(phase, k, ck, St, ssw, w, pic, X0, X1, X2)
     n = 0
     if T > hsub and (phase == RIGID or T <= 4.0 * hsub) and max_sub > 1:  # the whole step at once
@@ -81,8 +79,7 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rtol, max_su
         if err <= 1.0 and not (phase == LAT and N2 < ya + 1e-6):
             f0, _, _ = systems.rates_of(phase, k, ck, St, ssw, w, pic, N0, N1, N2)
             if _event(phase, N0, N1, N2, f0, k, St, Aref, ya) == 0:
-                x[0], x[1], x[2] = N0, N1, N2
-                return T, 0, hsub, n
+                return T, 0, hsub, n, N0, N1, N2
     t = 0.0
     accepted = 0
     rejected = False
@@ -118,14 +115,20 @@ def _integrate(phase, x, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rtol, max_su
             A = max(X0, 0.0)
             X1 -= k * A * A * math.sqrt(A) / (2.5 * St * -F0)
         if event or last:
-            x[0], x[1], x[2] = X0, X1, X2
-            return (T if last and not event else t), event, hsub, n
-    x[0], x[1], x[2] = X0, X1, X2
-    return t, -1, hsub, n
+            return (T if last and not event else t), event, hsub, n, X0, X1, X2
+    return t, -1, hsub, n, X0, X1, X2
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _numbers(m, v0, eta, R, E, Sc):
+    """``(St, k, alpha0)`` of a pair at ``v0`` (eqs. 28, 10, 29), once per pair-step."""
+    St = stokes(m, v0, eta, R)
+    eps = elasticity(eta, v0, R, E, Sc)
+    return St, stiffness(eps), initial_deformation(eps)
 
 
 @njit(cache=True, error_model="numpy")
-def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0, rtol):
+def _follow_deformation(h, A, v_end, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St, Aref):
     """``(dA, hsub)``: the deformation's share (m) of a DEM shift of a film pair (LAT, ``follow``).
 
     Over the step the DEM has moved the surfaces by ``corr`` from where the
@@ -141,11 +144,9 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0
     large against the tolerance, the sub-step starts at ``2/lam`` (what it
     leaves relaxes over ``1/lam``). Without it the film alone took every
     shift and the sub-steps resolved the relaxation that followed at each DEM
-    step (docs/contact.md, cost).
+    step (docs/contact.md, cost). ``k``, ``St``, ``Aref = alpha0``: the pair's
+    numbers at ``v0`` (:func:`_numbers`).
     """
-    St = stokes(m, v0, eta, R)
-    eps = elasticity(eta, v0, R, E, Sc)
-    k = stiffness(eps)
     hd = (h + corr) / Sc
     y = math.log(hd)
     G0, _, _, _ = systems.lat_rates(A / Sc, v_end / v0, math.log(h / Sc), k, ck, St)
@@ -158,7 +159,7 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0
         return 0.0, hsub
     f = 1.0 - (1.0 - math.exp(-lamT)) / lamT
     dA = f * max(-G / dAdA * Sc, -A)
-    if lamT > 1.0 and abs(dA) > 10.0 * rtol * (A + initial_deformation(eps) * Sc):
+    if lamT > 1.0 and abs(dA) > 10.0 * rtol * (A + Aref * Sc):
         hsub = min(hsub, 2.0 * dt / lamT)  # what the projection leaves relaxes over 1/lam
     return dA, hsub
 
@@ -338,18 +339,21 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
     phase = int(row[0])
     h, A, v0, ssw = row[1], row[2], row[3], row[4]
     hsub, onset, gnext = row[5], row[6], row[7]
-    x = np.empty(3)
     V = v  # m/s, approach velocity
     t_left = dt
     subs = 0
     flag = 0
     Kh = 4.0 / 3.0 * E * math.sqrt(R)  # Hertz, F = Kh delta^1.5 (eq. 10)
+    known = False  # St, k, Aref computed at v0
+    St = k = Aref = 0.0
     if phase != OUT and follow:  # move the pair with the DEM positions
         corr = gap - gnext
         if phase == SOLID:
             A -= corr
         elif phase == LAT:
-            dA, hsub = _follow_deformation(h, A, ssw, v, corr, dt, hsub, R, m, E, eta, Sc, ck, v0, rtol)
+            St, k, Aref = _numbers(m, v0, eta, R, E, Sc)  # eqs. (28, 10, 29): the film's numbers at v0
+            known = True
+            dA, hsub = _follow_deformation(h, A, ssw, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St, Aref)
             A += dA
             h += corr + dA
         else:
@@ -371,13 +375,14 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
             t_left -= (gap - Sc) / v
             h = Sc
         v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
-        hsub = 1e-3 * Sc / v0 * min(1.0, stokes(m, v0, eta, R))
+        St, k, Aref = _numbers(m, v0, eta, R, E, Sc)
+        known = True
+        hsub = 1e-3 * Sc / v0 * min(1.0, St)
         if h <= ha:
             phase, A, onset, h = SOLID, ha - h, 0.0, ha
     t0 = Sc / v0
-    St = stokes(m, v0, eta, R)  # eq. (28)
-    k = stiffness(elasticity(eta, v0, R, E, Sc))  # F_e = k alpha^1.5, dimensionless (eqs. 10, 29)
-    Aref = initial_deformation(elasticity(eta, v0, R, E, Sc))
+    if not known:
+        St, k, Aref = _numbers(m, v0, eta, R, E, Sc)  # F_e = k alpha^1.5, dimensionless
     ya = math.log(ha / Sc) if ha > 0.0 else -math.inf
     pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
     if phase == OUT:
@@ -414,17 +419,17 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
             h = S + A
             phase = LAT
         if phase == LAT:
-            x[0], x[1], x[2] = A / Sc, V / v0, math.log(h / Sc)
+            X0, X1, X2 = A / Sc, V / v0, math.log(h / Sc)
         else:
-            x[0], x[1], x[2] = math.log(h / Sc), V / v0, 0.0
-        used, event, hs, n = _integrate(
-            phase, x, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, pic, Aref, ya, rtol, max_sub - subs)
+            X0, X1, X2 = math.log(h / Sc), V / v0, 0.0
+        used, event, hs, n, X0, X1, X2 = _integrate(
+            phase, X0, X1, X2, t_left / t0, hsub / t0, k, ck, St, ssw / Sc, w, pic, Aref, ya, rtol, max_sub - subs)
         subs += n
         hsub = hs * t0
         t_left -= used * t0
-        V = x[1] * v0
+        V = X1 * v0
         if phase == LAT:
-            A, h = x[0] * Sc, math.exp(x[2]) * Sc
+            A, h = X0 * Sc, math.exp(X2) * Sc
             if h - A >= Sc and V < 0.0:  # left the range still deformed
                 h = h - A - V * t_left
                 phase, A = OUT, 0.0
@@ -437,7 +442,7 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
                 h = max(h, hmin)
                 ssw = h
         else:
-            h = math.exp(x[0]) * Sc
+            h = math.exp(X0) * Sc
             if event == 2:
                 phase = OUT
                 h -= V * t_left  # free flight for the rest of the step

@@ -72,10 +72,12 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
     """
     fl = Aref if phase == LAT else 1.0
     F0, F1, F2 = systems.rates_of(phase, k, ck, St, ssw, w, pic, X0, X1, X2)
+    J = systems.jacobian_of(phase, k, ck, St, ssw, w, pic, X0, X1, X2)  # at X (fresh: a retry from X keeps it)
+    fresh = True
     n = 0
     if T > hsub and (phase == RIGID or T <= 4.0 * hsub) and max_sub > 1:  # the whole step at once
         n += 1
-        N0, N1, N2, err = rodas.attempt_one(phase, k, ck, St, ssw, w, pic, X0, X1, X2, F0, F1, F2, T, fl, rtol)
+        N0, N1, N2, err = rodas.attempt_with(phase, k, ck, St, ssw, w, pic, X0, X1, X2, F0, F1, F2, J, T, fl, rtol)
         if err <= 1.0 and not (phase == LAT and N2 < ya + 1e-6):
             f0, _, _ = systems.rates_of(phase, k, ck, St, ssw, w, pic, N0, N1, N2)
             if _event(phase, N0, N1, N2, f0, k, St, Aref, ya) == 0:
@@ -92,7 +94,10 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
         else:
             last = hsub >= T - t
             dt = T - t if last else hsub
-        N0, N1, N2, err = rodas.attempt_one(phase, k, ck, St, ssw, w, pic, X0, X1, X2, F0, F1, F2, dt, fl, rtol)
+        if not fresh:
+            J = systems.jacobian_of(phase, k, ck, St, ssw, w, pic, X0, X1, X2)
+            fresh = True
+        N0, N1, N2, err = rodas.attempt_with(phase, k, ck, St, ssw, w, pic, X0, X1, X2, F0, F1, F2, J, dt, fl, rtol)
         if not err <= 1.0:
             hsub = rodas.retry_step(dt, err)
             rejected = True
@@ -104,6 +109,7 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
         accepted += 1
         X0, X1, X2 = N0, N1, N2
         F0, F1, F2 = systems.rates_of(phase, k, ck, St, ssw, w, pic, X0, X1, X2)
+        fresh = False
         t += dt
         if not last and land <= 0.0:  # keep the controller's step, not a shortened one
             hsub, err_prev = rodas.next_step(dt, err, dt_prev, err_prev, accepted > 1, rejected)
@@ -123,7 +129,7 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
 def _numbers(m, v0, eta, R, E, Sc):
     """``(St, k, alpha0)`` of a pair at ``v0`` (eqs. 28, 10, 29), once per pair-step."""
     St = stokes(m, v0, eta, R)
-    eps = elasticity(eta, v0, R, E, Sc)
+    eps = _elasticity_afn(eta, v0, R, E, Sc)  # (sqrt, not pow)
     return St, stiffness(eps), initial_deformation(eps)
 
 

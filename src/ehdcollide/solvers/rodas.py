@@ -165,8 +165,17 @@ def attempt_one(system, k, ck, St, ssw, w, pic, x0, x1, x2, f0, f1, f2, dt, floo
     :func:`ehdcollide.solvers.systems.rates_of`, ``f`` the rates at ``x``,
     the error weights' floors ``(floor0, 1, 1)``.
     """
+    J = jacobian_of(system, k, ck, St, ssw, w, pic, x0, x1, x2)
+    return attempt_with(system, k, ck, St, ssw, w, pic, x0, x1, x2, f0, f1, f2, J, dt, floor0, rtol)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def attempt_with(system, k, ck, St, ssw, w, pic, x0, x1, x2, f0, f1, f2, J, dt, floor0, rtol):
+    """:func:`attempt_one` with the Jacobian ``J`` at ``x`` given (a 9-tuple, row by row, as
+    :func:`ehdcollide.solvers.systems.jacobian_of` has it): a step retried from the same ``x``
+    solves with the same ``J``."""
     hinv = 1.0 / dt
-    M = stage_inverse(hinv / GAMMA, jacobian_of(system, k, ck, St, ssw, w, pic, x0, x1, x2))
+    M = stage_inverse(hinv / GAMMA, J)
     a, c = A_ROWS, C_ROWS
     p0, p1, p2 = _solve(M, f0, f1, f2)  # stage 1
     g0, g1, g2 = rates_of(system, k, ck, St, ssw, w, pic, x0 + a[0][0] * p0, x1 + a[0][0] * p1, x2 + a[0][0] * p2)

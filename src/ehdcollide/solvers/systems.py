@@ -32,7 +32,8 @@ of the compiled signature and is not cached between processes.
 Speed: :func:`rates` and :func:`jacobian` are inlined into their callers
 (``inline="always"``, numba's own inlining): called, they cost the batch
 kernel a third of its throughput, the calls standing between the lanes'
-overlapping stages (``benchmarks/bench_batch.py``). :data:`lat_rates` is
+overlapping stages (``benchmarks/bench_batch.py``); so is :func:`ramp`
+(called, it stood in every rate of the contact law). :data:`lat_rates` is
 compiled with ``fastmath={"afn"}``, which lets LLVM evaluate ``A**1.5`` as
 ``A*sqrt(A)`` (the same to a rounding; ``pow`` took about 40 % of the time).
 """
@@ -76,7 +77,7 @@ def _cs(c):
     return 1.0 if c == 0.0 else c
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def ramp(S, w):
     """``(phi, dphi/dS)``: the force's onset over the outer ``w`` of the range.
 

@@ -7,6 +7,7 @@ import pytest
 
 from ehdcollide.api import collide
 from ehdcollide.core.errors import InputError
+from ehdcollide.core.scaling import elasticity, stiffness, stokes
 from ehdcollide.dem import PairState, PairStore, Particles, WetContact, pair_key
 from ehdcollide.dem import law as L
 from ehdcollide.dem.solid import damping_for, dry_restitution
@@ -319,10 +320,12 @@ def test_fast_path_forces_within_its_tolerance():
     # The pairs of the test above with the fast path on (the default rigid_tol
     # 1e-3), each step against the tight-tolerance LAT integration from the
     # same state: a film pair stepped as a rigid film keeps its force within
-    # rigid_tol (measured: largest 9.6e-4, median 3.4e-4), a pair in suction
-    # within 1e-4 (the rigid film to rtol; measured 1.6e-5: the force is a
-    # small difference of speeds), and the pairs take fewer sub-steps
-    # (measured 4.7 against 5.6).
+    # rigid_tol (measured: largest 8.7e-4, median 1.2e-4; 361 pair-steps), a pair
+    # in suction within 1e-4 (the rigid film to rtol; measured 1.6e-5: the force
+    # is a small difference of speeds), and the pairs take fewer sub-steps
+    # (measured 5.23 against 5.6). These kicked pairs are off their manifold:
+    # the deviation's bound decides (at commit b163944, whose bound for it was
+    # an estimate, 700 pair-steps, 4.7 sub-steps).
     rng = np.random.default_rng(2)
     n = 200
     dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
@@ -346,7 +349,7 @@ def test_fast_path_forces_within_its_tolerance():
         v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
         gap = gap - v * dt
     assert min(fast.values()) > 100
-    assert np.mean(subs[5:]) < 5.2
+    assert np.mean(subs[5:]) < 5.4
 
 
 def test_cube_root_of_the_fast_path_matches_cbrt():
@@ -363,3 +366,58 @@ def test_cube_root_of_the_fast_path_matches_cbrt():
     for guess in (0.0, math.nan, 1.5):
         got = np.array([cube_root(a, b, guess * y) for a, b, y in zip(n, d, exact)])
         assert np.array_equal(got, [math.pow(a / b, 1.0 / 3.0) for a, b in zip(n, d)]), guess
+
+
+def _film_states(E, v_imp=0.05, stops=(0.4, 0.2)):
+    """A pair driven through its film by the RODAS path (no fast path, tight tolerance) from the
+    cut-off: its state rows (on the slow manifold) where S/S_c first falls below each of ``stops``."""
+    law = WetContact(Particles(radius=[2e-3, 2e-3], E=E, nu=0.2, density=2500.0), viscosity=0.05, cutoff=20e-6,
+                     rigid_tol=0.0, rtol=1e-10)
+    _, m, _ = scalars(law, 0, 1)
+    dt = law.cutoff / v_imp / 200
+    st, i, j = law.new_state(1), np.array([0]), np.array([1])
+    gap, v, out = np.array([0.999 * law.cutoff]), np.array([v_imp]), []
+    for _ in range(400):
+        if st.data[0, 0] == 1 and st.data[0, 1] - st.data[0, 2] < stops[len(out)] * law.cutoff:
+            out.append((st.data.copy(), gap.copy(), v.copy()))
+            if len(out) == len(stops):
+                break
+        F, _ = law.step(i, j, gap, v, dt, st)
+        v = v - F * dt / m
+        gap = gap - v * dt
+    return out, dt
+
+
+def test_fast_path_film_force_is_corrected_to_second_order():
+    # Film pairs on their slow manifold (S/S_c 0.4 and 0.2, eps from 5 moduli), one DEM step: the fast
+    # path (forced: rigid_tol 0.5) against the tight RODAS step from the same state. The neglected
+    # first-order LAT correction (est = ck a (1 + (2/3)|1 - 1/(St V)|), the old fast path's relative
+    # error) is in the fast path now, with the second-order one: its error falls at least as a^2
+    # (measured: slope ~3 in a at the smaller a) and the default rigid_tol takes the pairs with est well
+    # above 1e-3, within it (measured: up to est 1.1e-2, error 2.6e-5; slopes 2.6, 2.5).
+    rows = []
+    for E in 63e9 / 2.0 ** (1.5 * np.arange(5)):  # a doubles from one to the next at equal S, V
+        states, dt = _film_states(E)
+        laws = [WetContact(Particles(radius=[2e-3, 2e-3], E=E, nu=0.2, density=2500.0), viscosity=0.05,
+                           cutoff=20e-6, **kw) for kw in (dict(rigid_tol=0.5), dict(), dict(rigid_tol=0.0, rtol=1e-10))]
+        R, m, Es = scalars(laws[0], 0, 1)
+        for data, gap, v in states:
+            F = []
+            for law in laws:
+                st = PairState.from_rows(data.copy())
+                F.append(law.step(np.array([0]), np.array([1]), gap, v, dt, st)[0][0])
+            Sc, A, v0 = 20e-6, data[0, 2], data[0, 3]
+            S, V = (data[0, 1] - A) / Sc, v[0] / v0
+            St, k = stokes(m, v0, 0.05, R), stiffness(elasticity(0.05, v0, R, Es, Sc))
+            a = (V / S / k) ** (2 / 3) / S
+            est = laws[0].ck * a * (1 + 2 / 3 * abs(1 - 1 / (St * V)))
+            rows.append((S, a, est, abs(F[0] / F[2] - 1), F[1] == F[0], abs(F[1] / F[2] - 1)))
+    S, a, est, err, taken, err_default = np.array(rows).T
+    taken = taken > 0
+    assert np.all(err <= 0.5 * est ** 2)  # the old fast path's error was est itself
+    for s in (0.4, 0.2):  # at equal S, a doubling of a: the error at least quadruples
+        one = (np.abs(S - s) < 0.01) & (est > 1e-3)
+        slope = np.polyfit(np.log(a[one]), np.log(err[one]), 1)[0]
+        assert slope > 2.0
+    assert np.all(err_default[taken] <= L.RIGID_TOL)
+    assert est[taken].max() > 1e-2 and np.count_nonzero(taken & (est > 1e-3)) >= 4

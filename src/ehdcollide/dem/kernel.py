@@ -264,27 +264,51 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     ik = inverse_stiffness(_elasticity_afn(eta, v0, R, E, Sc))  # 1/k
     iSd, iV = 1.0 / Sd, 1.0 / V
     Vk = V * ik
-    iq = Sd / Vk  # 1/q, q = F/k with F = V/S the rigid force (eq. 7)
+    iq = Sd / Vk  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
     a0 = A / Sc
-    rel = a0 * math.sqrt(a0) * iq - 1.0  # the film force's deviation from the manifold's, k a0^1.5/F - 1
-    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - rel * (2.0 / 3.0 - 5.0 / 9.0 * rel)))  # q^(2/3), from a0
-    z = Aq * iq
-    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
-    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c * iV))
-    if not est <= tol:
-        return False, S, A, v
-    room = (tol - est) * max(lamT, 1.0)  # what is left of tol for the deviation, times max(lamT, 1)
-    if follow:  # the share _follow_deformation leaves of it, (1 - exp(-lamT))/lamT < 1/lamT
-        room *= lamT
-        if abs(rel) > room:  # (within it without the factor: so with it)
-            rel *= 1.0 - math.exp(-lamT)
-    if not abs(rel) <= room:
-        return False, S, A, v
+    dev = a0 * math.sqrt(a0) * iq - 1.0  # k a0^1.5/F0 - 1
+    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
     ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    Vek = Ve * ik
-    dq = Ve * Sd * iV / Se - 1.0  # the relative change of q over the step
+    iSe, iVe = 1.0 / Se, 1.0 / Ve
+    dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
+    # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
+    # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
+    ca, u = ck * Aq * iSd, c * iV
+    ca2 = ca * ca * (1.0 / 27.0)
+    x0 = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    b0 = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    ca, u = ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe  # a at the end to dq^3
+    ca2 = ca * ca * (1.0 / 27.0)
+    xe = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    be = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
+    iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
+    xm = max(abs(x0), abs(xe))
+    # the estimate: the second-order term's size, the trapezoid's error (|fe - f0|/2 for a monotone
+    # integrand), and the change of F0 that the correction's shift of (S, V) causes (not followed)
+    est = max(b0, be) + 0.5 * abs(fe - f0) * iF + xm * c * T * iSe * (0.5 + V * T * iSe * (1.0 / 6.0))
+    if not est <= tol:
+        return False, S, A, v
+    z = Aq * iq
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
+    # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
+    # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
+    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1): the exp only where that bound does not suffice
+    for _ in range(2):
+        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+        if lag <= tol - est:
+            break
+        s = -math.expm1(-lamT) / lamT
+    if not lag <= tol - est:
+        return False, S, A, v
+    iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
+    Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
+    Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
+    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
+    dq = Vek * Sd / (Vk * Se) - 1.0
     Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
     return True, Se * Sc, Sc * Ae, Ve * v0
 

@@ -9,7 +9,8 @@ systems of :mod:`ehdcollide.solvers.systems`), the solid contact with
 :mod:`ehdcollide.dem.pairs`, updated in place. A film pair that changes
 slowly over the step (suction, or an approaching film whose deformation is
 small against its gap) is first offered to :func:`_fast_step`, one step of
-the rigid film with error estimates (docs/contact.md, the fast path).
+the rigid film (an approaching one with the LAT corrections to second order)
+with error bounds (docs/contact.md, the fast path).
 """
 
 from __future__ import annotations
@@ -224,17 +225,29 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
     only grows along a separation, so then nowhere in between; where it is,
     the RODAS sub-steps take the step). LAT, approaching, with a deformation
-    small against the gap: to first order in ``a = alpha/S`` the LAT film force
-    (eq. 27) on its slow manifold is the rigid one of eq. (7), ``F = V/S``,
-    times ``1 - ck (a + D/V)``, with ``D = d alpha/dt`` there and
-    ``D/V = (2/3) a (1 - 1/(St V))`` (dimensionless, ``alpha = (F/k)^(2/3)``,
-    eq. 10); a deformation ``A`` off that manifold relaxes at
-    ``lam = 1.5 V/(ck alpha)``, so its force's deviation enters the mean over
-    the step ``T`` divided by ``lam T`` (with ``follow`` the share
-    ``(1 - exp(-lam T))/(lam T)`` of it that :func:`_follow_deformation`
-    leaves). When these relative force errors together are below ``tol`` the
-    film is stepped as rigid (no suction) and the deformation put on the
-    manifold, ``alpha = (V/(S k))^(2/3)``. Both only inside the range less its
+    small against the gap: on its slow manifold the LAT film force (eq. 27,
+    ``cs = 1``) is, to second order in ``a = alpha0/S`` (``alpha0 = q^(2/3)``,
+    ``q = F0/k``, ``F0 = V/S`` the rigid force of eq. 7, dimensionless),
+    ``F = F0 (1 - x)``, ``x = e1 - e2``, ``e1 = ck a (5 - 2u)/3`` (that is
+    ``ck (a + D/V)``, ``D/V = (2/3) a (1 - u)``, ``D = d alpha/dt`` there),
+    ``e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27``, ``u = 1/(St V)``
+    (``alpha = (F/k)^(2/3)``, eq. 10, expanded in ``1/k``; docs/contact.md).
+    The step: the rigid film by :func:`_rigid_taylor` (no suction), plus the
+    correction's impulse, ``c`` times the trapezoid of ``F0 x`` over the
+    rigid ends, less what the shift of ``(S, V)`` it causes adds to ``F0``,
+    and that shift of ``S``; the deformation put on the manifold at the end,
+    ``alpha = (q (1 - x))^(2/3)``. Its relative force error is bounded by
+    the size of the second-order term, ``(ck a)^2 (145 + 128 u + 16 u^2)/27``
+    (what is left is third order), plus the trapezoid's ``|f_e - f_0|/(2 F0)``
+    (a monotone integrand) and the shift's ``x c T/S (1/2 + V T/(6 S))``
+    (conservative: that part is in the step). A deformation ``A`` off the
+    manifold, ``rel = k a0^1.5/F - 1``, relaxes at ``lam = 1.5 V/(ck alpha)``:
+    its share of the mean force is ``rel s``, ``s = (1 - exp(-lam T))/(lam T)``,
+    counted twice, and with ``follow`` times ``min(1, 2 s)`` (the share that
+    :func:`_follow_deformation` leaves of it; measured on the kicked pairs of
+    tests/test_law.py: the force errors within 0.82 of this term, up to 3.1
+    times the share model ``rel s^2`` itself). The step is taken when these
+    together are below ``tol``. Both phases only inside the range less its
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
 
@@ -242,8 +255,7 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
     deformation the pair carries (to second order in ``rel``, resp. in the
     change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
-    ``exp`` only where the share decides; the rigid steps' arithmetic as
-    before (their forces the same to the last bit).
+    ``exp`` only where the share decides.
     """
     Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
@@ -296,19 +308,18 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
     # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
     # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
-    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1): the exp only where that bound does not suffice
-    for _ in range(2):
-        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
-        if lag <= tol - est:
-            break
+    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
+    lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
         s = -math.expm1(-lamT) / lamT
+        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
     if not lag <= tol - est:
         return False, S, A, v
     iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
     Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
     Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
     Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
-    dq = Vek * Sd / (Vk * Se) - 1.0
+    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
     Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
     return True, Se * Sc, Sc * Ae, Ve * v0
 

@@ -9,7 +9,8 @@ systems of :mod:`ehdcollide.solvers.systems`), the solid contact with
 :mod:`ehdcollide.dem.pairs`, updated in place. A film pair that changes
 slowly over the step (suction, or an approaching film whose deformation is
 small against its gap) is first offered to :func:`_fast_step`, one step of
-the rigid film with error estimates (docs/contact.md, the fast path).
+the rigid film (an approaching one with the LAT corrections to second order)
+with error bounds (docs/contact.md, the fast path).
 """
 
 from __future__ import annotations
@@ -231,17 +232,29 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
     only grows along a separation, so then nowhere in between; where it is,
     the RODAS sub-steps take the step). LAT, approaching, with a deformation
-    small against the gap: to first order in ``a = alpha/S`` the LAT film force
-    (eq. 27) on its slow manifold is the rigid one of eq. (7), ``F = V/S``,
-    times ``1 - ck (a + D/V)``, with ``D = d alpha/dt`` there and
-    ``D/V = (2/3) a (1 - 1/(St V))`` (dimensionless, ``alpha = (F/k)^(2/3)``,
-    eq. 10); a deformation ``A`` off that manifold relaxes at
-    ``lam = 1.5 V/(ck alpha)``, so its force's deviation enters the mean over
-    the step ``T`` divided by ``lam T`` (with ``follow`` the share
-    ``(1 - exp(-lam T))/(lam T)`` of it that :func:`_follow_deformation`
-    leaves). When these relative force errors together are below ``tol`` the
-    film is stepped as rigid (no suction) and the deformation put on the
-    manifold, ``alpha = (V/(S k))^(2/3)``. Both only inside the range less its
+    small against the gap: on its slow manifold the LAT film force (eq. 27,
+    ``cs = 1``) is, to second order in ``a = alpha0/S`` (``alpha0 = q^(2/3)``,
+    ``q = F0/k``, ``F0 = V/S`` the rigid force of eq. 7, dimensionless),
+    ``F = F0 (1 - x)``, ``x = e1 - e2``, ``e1 = ck a (5 - 2u)/3`` (that is
+    ``ck (a + D/V)``, ``D/V = (2/3) a (1 - u)``, ``D = d alpha/dt`` there),
+    ``e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27``, ``u = 1/(St V)``
+    (``alpha = (F/k)^(2/3)``, eq. 10, expanded in ``1/k``; docs/contact.md).
+    The step: the rigid film by :func:`_rigid_taylor` (no suction), plus the
+    correction's impulse, ``c`` times the trapezoid of ``F0 x`` over the
+    rigid ends, less what the shift of ``(S, V)`` it causes adds to ``F0``,
+    and that shift of ``S``; the deformation put on the manifold at the end,
+    ``alpha = (q (1 - x))^(2/3)``. Its relative force error is bounded by
+    the size of the second-order term, ``(ck a)^2 (145 + 128 u + 16 u^2)/27``
+    (what is left is third order), plus the trapezoid's ``|f_e - f_0|/(2 F0)``
+    (a monotone integrand) and the shift's ``x c T/S (1/2 + V T/(6 S))``
+    (conservative: that part is in the step). A deformation ``A`` off the
+    manifold, ``rel = k a0^1.5/F - 1``, relaxes at ``lam = 1.5 V/(ck alpha)``:
+    its share of the mean force is ``rel s``, ``s = (1 - exp(-lam T))/(lam T)``,
+    counted twice, and with ``follow`` times ``min(1, 2 s)`` (the share that
+    :func:`_follow_deformation` leaves of it; measured on the kicked pairs of
+    tests/test_law.py: the force errors within 0.82 of this term, up to 3.1
+    times the share model ``rel s^2`` itself). The step is taken when these
+    together are below ``tol``. Both phases only inside the range less its
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
 
@@ -249,8 +262,7 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
     deformation the pair carries (to second order in ``rel``, resp. in the
     change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
-    ``exp`` only where the share decides; the rigid steps' arithmetic as
-    before (their forces the same to the last bit).
+    ``exp`` only where the share decides.
     """
     Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
@@ -271,27 +283,50 @@ def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, r
     ik = inverse_stiffness(_elasticity_afn(eta, v0, R, E, Sc))  # 1/k
     iSd, iV = 1.0 / Sd, 1.0 / V
     Vk = V * ik
-    iq = Sd / Vk  # 1/q, q = F/k with F = V/S the rigid force (eq. 7)
+    iq = Sd / Vk  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
     a0 = A / Sc
-    rel = a0 * math.sqrt(a0) * iq - 1.0  # the film force's deviation from the manifold's, k a0^1.5/F - 1
-    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - rel * (2.0 / 3.0 - 5.0 / 9.0 * rel)))  # q^(2/3), from a0
-    z = Aq * iq
-    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
-    est = ck * Aq * iSd * (1.0 + (2.0 / 3.0) * abs(1.0 - c * iV))
-    if not est <= tol:
-        return False, S, A, v
-    room = (tol - est) * max(lamT, 1.0)  # what is left of tol for the deviation, times max(lamT, 1)
-    if follow:  # the share _follow_deformation leaves of it, (1 - exp(-lamT))/lamT < 1/lamT
-        room *= lamT
-        if abs(rel) > room:  # (within it without the factor: so with it)
-            rel *= 1.0 - math.exp(-lamT)
-    if not abs(rel) <= room:
-        return False, S, A, v
+    dev = a0 * math.sqrt(a0) * iq - 1.0  # k a0^1.5/F0 - 1
+    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
     ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    Vek = Ve * ik
-    dq = Ve * Sd * iV / Se - 1.0  # the relative change of q over the step
+    iSe, iVe = 1.0 / Se, 1.0 / Ve
+    dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
+    # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
+    # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
+    ca, u = ck * Aq * iSd, c * iV
+    ca2 = ca * ca * (1.0 / 27.0)
+    x0 = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    b0 = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    ca, u = ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe  # a at the end to dq^3
+    ca2 = ca * ca * (1.0 / 27.0)
+    xe = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    be = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
+    iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
+    xm = max(abs(x0), abs(xe))
+    # the estimate: the second-order term's size, the trapezoid's error (|fe - f0|/2 for a monotone
+    # integrand), and the change of F0 that the correction's shift of (S, V) causes (not followed)
+    est = max(b0, be) + 0.5 * abs(fe - f0) * iF + xm * c * T * iSe * (0.5 + V * T * iSe * (1.0 / 6.0))
+    if not est <= tol:
+        return False, S, A, v
+    z = Aq * iq
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
+    # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
+    # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
+    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
+    lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
+        s = -math.expm1(-lamT) / lamT
+        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    if not lag <= tol - est:
+        return False, S, A, v
+    iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
+    Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
+    Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
+    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
+    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
     Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
     return True, Se * Sc, Sc * Ae, Ve * v0
 

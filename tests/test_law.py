@@ -355,7 +355,7 @@ def test_fast_path_forces_within_its_tolerance():
 def test_cube_root_of_the_fast_path_matches_cbrt():
     # Halley's iteration from a guess: within 3 roundings of cbrt(n/d) for guesses up to
     # 1 % off (two steps); from a bad guess (0, NaN, 50 % off) it is (n/d)**(1/3), pow
-    from ehdcollide.dem.kernel import cube_root
+    from ehdcollide.dem.fast_path import cube_root
 
     rng = np.random.default_rng(5)
     n, d = 10.0 ** rng.uniform(-30, 10, 2000), 10.0 ** rng.uniform(-8, 8, 2000)

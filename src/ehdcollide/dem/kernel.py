@@ -8,9 +8,10 @@ systems of :mod:`ehdcollide.solvers.systems`), the solid contact with
 :func:`ehdcollide.dem.solid.integrate`. The state rows are those of
 :mod:`ehdcollide.dem.pairs`, updated in place. A film pair that changes
 slowly over the step (suction, or an approaching film whose deformation is
-small against its gap) is first offered to :func:`_fast_step`, one step of
-the rigid film (an approaching one with the LAT corrections to second order)
-with error bounds (docs/contact.md, the fast path).
+small against its gap) is first offered to the fast path
+(:func:`ehdcollide.dem.fast_path.fast_step`), one step of the rigid film (an
+approaching one with the LAT corrections to second order) with error bounds
+(docs/contact.md, the fast path).
 """
 
 from __future__ import annotations
@@ -20,9 +21,10 @@ import math
 from numba import njit, prange
 
 from ehdcollide.core import outcome
-from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, inverse_stiffness, stiffness, stokes
+from ehdcollide.core.scaling import RELAXED, initial_deformation, stiffness, stokes
 from ehdcollide.dem import solid
 from ehdcollide.dem.batch import END_TOL
+from ehdcollide.dem.fast_path import elasticity_afn, fast_step
 from ehdcollide.dem.pairs import LAT, OUT, RIGID, SOLID
 from ehdcollide.solvers import rodas, systems
 
@@ -130,7 +132,7 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
 def _numbers(m, v0, eta, R, E, Sc):
     """``(St, k, alpha0)`` of a pair at ``v0`` (eqs. 28, 10, 29), once per pair-step."""
     St = stokes(m, v0, eta, R)
-    eps = _elasticity_afn(eta, v0, R, E, Sc)  # (sqrt, not pow)
+    eps = elasticity_afn(eta, v0, R, E, Sc)  # (sqrt, not pow)
     return St, stiffness(eps), initial_deformation(eps)
 
 
@@ -173,167 +175,9 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St,
 
 #: eq. (29) for the fast path, compiled with ``afn``: ``R**1.5`` and ``S0**2.5`` by ``sqrt`` (``pow`` takes
 #: four times as long), as the fast path had it when it was compiled with ``afn`` itself.
-_elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def cube_root(n, d, y):
-    """``(n/d)^(1/3)`` (``n, d > 0``) from ``y``, a guess within 1.5 % of it, by Halley's iteration on
-    ``d y^3 = n`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the last
-    one leaving a rounding of ``y``); by ``pow`` (four times as long) otherwise."""
-    for _ in range(3):
-        y3 = d * y * y * y
-        r = y3 - n
-        if not abs(r) < 0.05 * n:
-            break
-        y -= y * r / (y3 + y3 + n)
-        if abs(r) < 6e-6 * n:
-            return y
-    return (n / d) ** (1.0 / 3.0)
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _rigid_taylor(S, V, c, ssw, T, rtol):
-    """One step ``T`` of the rigid film, eq. (7) with suction from ``ssw`` (dimensionless).
-
-    ``S' = -V``, ``V' = -c V g(S)``, ``g = 1/S - ssw/S^2``, ``c = 1/St``:
-    the Taylor series to third order, the third-order terms as the error
-    estimate (kept when within ``rtol`` of ``S`` and of ``1 + |V|``, the
-    weights of the RODAS steps). Returns ``(ok, S, V)`` at ``T``.
-    """
-    iS = 1.0 / S
-    g = iS * (1.0 - ssw * iS)
-    g1 = iS * iS * (2.0 * ssw * iS - 1.0)
-    g2 = 2.0 * iS * iS * iS * (1.0 - 3.0 * ssw * iS)
-    V1 = -c * V * g
-    V2 = c * V * (c * g * g + V * g1)
-    V3 = -c * V * (c * c * g * g * g + 4.0 * c * g * g1 * V + V * V * g2)
-    T2, T3 = 0.5 * T * T, T * T * T / 6.0
-    eS, eV = V2 * T3, V3 * T3  # S''' = -V''
-    Se = S - V * T - V1 * T2 - eS
-    Ve = V + V1 * T + V2 * T2 + eV
-    ok = abs(eS) <= rtol * min(S, Se) and abs(eV) <= rtol * (1.0 + max(abs(V), abs(Ve)))
-    return ok, Se, Ve
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _floored(S, V, pic):
-    """Whether the cavitation floor ``pic`` holds somewhere in the rigid film at ``(S, V)``:
-    ``V < 0`` and ``beta = pic S^2/V < 3`` (eq. C2; ``pic = -inf``: never)."""
-    return V < 0.0 and pic * S * S > 3.0 * V
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
-    """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
-
-    RIGID (separating): the rigid film with its suction, by
-    :func:`_rigid_taylor`, only where the cavitation floor (``pcav``, Pa,
-    ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`_floored`; ``beta`` of eq. C2
-    only grows along a separation, so then nowhere in between; where it is,
-    the RODAS sub-steps take the step). LAT, approaching, with a deformation
-    small against the gap: on its slow manifold the LAT film force (eq. 27,
-    ``cs = 1``) is, to second order in ``a = alpha0/S`` (``alpha0 = q^(2/3)``,
-    ``q = F0/k``, ``F0 = V/S`` the rigid force of eq. 7, dimensionless),
-    ``F = F0 (1 - x)``, ``x = e1 - e2``, ``e1 = ck a (5 - 2u)/3`` (that is
-    ``ck (a + D/V)``, ``D/V = (2/3) a (1 - u)``, ``D = d alpha/dt`` there),
-    ``e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27``, ``u = 1/(St V)``
-    (``alpha = (F/k)^(2/3)``, eq. 10, expanded in ``1/k``; docs/contact.md).
-    The step: the rigid film by :func:`_rigid_taylor` (no suction), plus the
-    correction's impulse, ``c`` times the trapezoid of ``F0 x`` over the
-    rigid ends, less what the shift of ``(S, V)`` it causes adds to ``F0``,
-    and that shift of ``S``; the deformation put on the manifold at the end,
-    ``alpha = (q (1 - x))^(2/3)``. Its relative force error is bounded by
-    the size of the second-order term, ``(ck a)^2 (145 + 128 u + 16 u^2)/27``
-    (what is left is third order), plus the trapezoid's ``|f_e - f_0|/(2 F0)``
-    (a monotone integrand) and the shift's ``x c T/S (1/2 + V T/(6 S))``
-    (conservative: that part is in the step). A deformation ``A`` off the
-    manifold, ``rel = k a0^1.5/F - 1``, relaxes at ``lam = 1.5 V/(ck alpha)``:
-    its share of the mean force is ``rel s``, ``s = (1 - exp(-lam T))/(lam T)``,
-    counted twice, and with ``follow`` times ``min(1, 2 s)`` (the share that
-    :func:`_follow_deformation` leaves of it; measured on the kicked pairs of
-    tests/test_law.py: the force errors within 0.82 of this term, up to 3.1
-    times the share model ``rel s^2`` itself). The step is taken when these
-    together are below ``tol``. Both phases only inside the range less its
-    onset ramp, a LAT film above twice the roughness and still approaching at
-    the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
-
-    Speed (most pair-steps of a dense bed take it): inlined into
-    :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
-    deformation the pair carries (to second order in ``rel``, resp. in the
-    change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
-    ``exp`` only where the share decides.
-    """
-    Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
-    if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
-        return False, S, A, v
-    if phase == RIGID:
-        if v > 0.0:  # approaching again: back to the film (not a slow change)
-            return False, S, A, v
-        pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
-        if _floored(Sd, V, pic):
-            return False, S, A, v
-        ok, Se, Ve = _rigid_taylor(Sd, V, 1.0 / stokes(m, v0, eta, R), ssw / Sc, T, rtol)
-        if not (ok and Se <= 1.0 - w and Se > 0.0) or _floored(Se, Ve, pic):
-            return False, S, A, v
-        return True, Se * Sc, 0.0, Ve * v0
-    if not (v > 0.0 and S > 2.0 * ha):
-        return False, S, A, v
-    c = 1.0 / stokes(m, v0, eta, R)
-    ik = inverse_stiffness(_elasticity_afn(eta, v0, R, E, Sc))  # 1/k
-    iSd, iV = 1.0 / Sd, 1.0 / V
-    Vk = V * ik
-    iq = Sd / Vk  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
-    a0 = A / Sc
-    dev = a0 * math.sqrt(a0) * iq - 1.0  # k a0^1.5/F0 - 1
-    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
-    ok, Se, Ve = _rigid_taylor(Sd, V, c, 0.0, T, rtol)
-    if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
-        return False, S, A, v
-    iSe, iVe = 1.0 / Se, 1.0 / Ve
-    dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
-    # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
-    # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
-    ca, u = ck * Aq * iSd, c * iV
-    ca2 = ca * ca * (1.0 / 27.0)
-    x0 = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
-    b0 = ca2 * (145.0 + u * (128.0 + 16.0 * u))
-    ca, u = ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe  # a at the end to dq^3
-    ca2 = ca * ca * (1.0 / 27.0)
-    xe = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
-    be = ca2 * (145.0 + u * (128.0 + 16.0 * u))
-    f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
-    iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
-    xm = max(abs(x0), abs(xe))
-    # the estimate: the second-order term's size, the trapezoid's error (|fe - f0|/2 for a monotone
-    # integrand), and the change of F0 that the correction's shift of (S, V) causes (not followed)
-    est = max(b0, be) + 0.5 * abs(fe - f0) * iF + xm * c * T * iSe * (0.5 + V * T * iSe * (1.0 / 6.0))
-    if not est <= tol:
-        return False, S, A, v
-    z = Aq * iq
-    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
-    rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
-    # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
-    # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
-    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
-    lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
-    if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
-        s = -math.expm1(-lamT) / lamT
-        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
-    if not lag <= tol - est:
-        return False, S, A, v
-    iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
-    Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
-    Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
-    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
-    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
-    Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
-    return True, Se * Sc, Sc * Ae, Ve * v0
-
-
 @njit(cache=True, inline="always", error_model="numpy")
 def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
-    """Write the row of a film pair stepped by :func:`_fast_step`; ``(force, status, 1)``."""
+    """Write the row of a film pair stepped by :func:`fast_step`; ``(force, status, 1)``."""
     if phase == LAT:
         ssw = V  # the film's approach speed at the end of the step (for follow)
     row[0], row[1], row[2], row[3] = phase, S + A, A, v0
@@ -358,7 +202,7 @@ def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, ri
     scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start).
 
     Inlined into its caller (``inline="always"``): a pair that stays out or takes the fast path
-    (:func:`_fast_step`) costs no call with the row as argument (a call took about as long as the
+    (:func:`fast_step`) costs no call with the row as argument (a call took about as long as the
     fast path itself, ``benchmarks/bench_law_dense.py``); the others go on in :func:`_full_step`."""
     phase = int(row[0])
     if phase == OUT and gap > Sc and (v <= 0.0 or gap - v * dt >= Sc):  # stays out: no force
@@ -367,7 +211,7 @@ def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, ri
     if phase == LAT or phase == RIGID:  # the fast path
         A, v0 = row[2], row[3]
         S = row[1] - A + (gap - row[7] if follow else 0.0)
-        ok, Se, Ae, Ve = _fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
+        ok, Se, Ae, Ve = fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
                                     rigid_tol, follow)
         if ok:
             return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])

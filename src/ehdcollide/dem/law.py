@@ -70,7 +70,7 @@ RTOL = 1e-6
 #: Default onset of the force: the outer 2 % of the cut-off.
 RAMP = 0.02
 #: Default relative force error allowed for stepping an approaching film pair as a rigid film
-#: (the fast path of :func:`ehdcollide.dem.kernel._rigid_film`; docs/contact.md, cost).
+#: (the fast path of :func:`ehdcollide.dem.fast_path.fast_step`; docs/contact.md, cost).
 RIGID_TOL = 1e-3
 #: Sub-steps allowed per pair and DEM step (all phases together).
 MAX_SUBSTEPS = 100_000

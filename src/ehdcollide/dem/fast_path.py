@@ -1,0 +1,174 @@
+"""The fast path of the wet law's pair step (:mod:`ehdcollide.dem.kernel`): a film pair that changes
+slowly over the DEM step, in one closed-form step with error bounds (docs/contact.md, the fast path).
+
+:func:`fast_step` is inlined into :func:`ehdcollide.dem.kernel.pair_step`; :func:`rigid_taylor` is
+the rigid film (eq. 7) to third order, :func:`cube_root` the 2/3 powers without ``pow``.
+"""
+
+from __future__ import annotations
+
+import math
+
+from numba import njit
+
+from ehdcollide.core.scaling import elasticity, inverse_stiffness, stokes
+from ehdcollide.dem.pairs import RIGID
+
+#: eq. (29) compiled with ``afn`` (``R^1.5``, ``S0^2.5`` by ``sqrt``), for the fast path and the
+#: pair's numbers of the RODAS path.
+elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def cube_root(n, d, y):
+    """``(n/d)^(1/3)`` (``n, d > 0``) from ``y``, a guess within 1.5 % of it, by Halley's iteration on
+    ``d y^3 = n`` (relative error ``e -> (2/3) e^3``: two steps from 1 %, one from 2e-6, the last
+    one leaving a rounding of ``y``); by ``pow`` (four times as long) otherwise."""
+    for _ in range(3):
+        y3 = d * y * y * y
+        r = y3 - n
+        if not abs(r) < 0.05 * n:
+            break
+        y -= y * r / (y3 + y3 + n)
+        if abs(r) < 6e-6 * n:
+            return y
+    return (n / d) ** (1.0 / 3.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def rigid_taylor(S, V, c, ssw, T, rtol):
+    """One step ``T`` of the rigid film, eq. (7) with suction from ``ssw`` (dimensionless).
+
+    ``S' = -V``, ``V' = -c V g(S)``, ``g = 1/S - ssw/S^2``, ``c = 1/St``:
+    the Taylor series to third order, the third-order terms as the error
+    estimate (kept when within ``rtol`` of ``S`` and of ``1 + |V|``, the
+    weights of the RODAS steps). Returns ``(ok, S, V)`` at ``T``.
+    """
+    iS = 1.0 / S
+    g = iS * (1.0 - ssw * iS)
+    g1 = iS * iS * (2.0 * ssw * iS - 1.0)
+    g2 = 2.0 * iS * iS * iS * (1.0 - 3.0 * ssw * iS)
+    V1 = -c * V * g
+    V2 = c * V * (c * g * g + V * g1)
+    V3 = -c * V * (c * c * g * g * g + 4.0 * c * g * g1 * V + V * V * g2)
+    T2, T3 = 0.5 * T * T, T * T * T / 6.0
+    eS, eV = V2 * T3, V3 * T3  # S''' = -V''
+    Se = S - V * T - V1 * T2 - eS
+    Ve = V + V1 * T + V2 * T2 + eV
+    ok = abs(eS) <= rtol * min(S, Se) and abs(eV) <= rtol * (1.0 + max(abs(V), abs(Ve)))
+    return ok, Se, Ve
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def floored(S, V, pic):
+    """Whether the cavitation floor ``pic`` holds somewhere in the rigid film at ``(S, V)``:
+    ``V < 0`` and ``beta = pic S^2/V < 3`` (eq. C2; ``pic = -inf``: never)."""
+    return V < 0.0 and pic * S * S > 3.0 * V
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
+    """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
+
+    RIGID (separating): the rigid film with its suction, by
+    :func:`rigid_taylor`, only where the cavitation floor (``pcav``, Pa,
+    ``pic`` in the pair's scales) is not reached at the start nor at the end (:func:`floored`; ``beta`` of eq. C2
+    only grows along a separation, so then nowhere in between; where it is,
+    the RODAS sub-steps take the step). LAT, approaching, with a deformation
+    small against the gap: on its slow manifold the LAT film force (eq. 27,
+    ``cs = 1``) is, to second order in ``a = alpha0/S`` (``alpha0 = q^(2/3)``,
+    ``q = F0/k``, ``F0 = V/S`` the rigid force of eq. 7, dimensionless),
+    ``F = F0 (1 - x)``, ``x = e1 - e2``, ``e1 = ck a (5 - 2u)/3`` (that is
+    ``ck (a + D/V)``, ``D/V = (2/3) a (1 - u)``, ``D = d alpha/dt`` there),
+    ``e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27``, ``u = 1/(St V)``
+    (``alpha = (F/k)^(2/3)``, eq. 10, expanded in ``1/k``; docs/contact.md).
+    The step: the rigid film by :func:`rigid_taylor` (no suction), plus the
+    correction's impulse, ``c`` times the trapezoid of ``F0 x`` over the
+    rigid ends, less what the shift of ``(S, V)`` it causes adds to ``F0``,
+    and that shift of ``S``; the deformation put on the manifold at the end,
+    ``alpha = (q (1 - x))^(2/3)``. Its relative force error is bounded by
+    the size of the second-order term, ``(ck a)^2 (145 + 128 u + 16 u^2)/27``
+    (what is left is third order), plus the trapezoid's ``|f_e - f_0|/(2 F0)``
+    (a monotone integrand) and the shift's ``x c T/S (1/2 + V T/(6 S))``
+    (conservative: that part is in the step). A deformation ``A`` off the
+    manifold, ``rel = k a0^1.5/F - 1``, relaxes at ``lam = 1.5 V/(ck alpha)``:
+    its share of the mean force is ``rel s``, ``s = (1 - exp(-lam T))/(lam T)``,
+    counted twice, and with ``follow`` times ``min(1, 2 s)`` (the share that
+    ``kernel._follow_deformation`` leaves of it; measured on the kicked pairs of
+    tests/test_law.py: the force errors within 0.82 of this term, up to 3.1
+    times the share model ``rel s^2`` itself). The step is taken when these
+    together are below ``tol``. Both phases only inside the range less its
+    onset ramp, a LAT film above twice the roughness and still approaching at
+    the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
+
+    Speed (most pair-steps of a dense bed take it): inlined into
+    :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
+    deformation the pair carries (to second order in ``rel``, resp. in the
+    change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
+    ``exp`` only where the share decides.
+    """
+    Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
+    if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
+        return False, S, A, v
+    if phase == RIGID:
+        if v > 0.0:  # approaching again: back to the film (not a slow change)
+            return False, S, A, v
+        pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
+        if floored(Sd, V, pic):
+            return False, S, A, v
+        ok, Se, Ve = rigid_taylor(Sd, V, 1.0 / stokes(m, v0, eta, R), ssw / Sc, T, rtol)
+        if not (ok and Se <= 1.0 - w and Se > 0.0) or floored(Se, Ve, pic):
+            return False, S, A, v
+        return True, Se * Sc, 0.0, Ve * v0
+    if not (v > 0.0 and S > 2.0 * ha):
+        return False, S, A, v
+    c = 1.0 / stokes(m, v0, eta, R)
+    ik = inverse_stiffness(elasticity_afn(eta, v0, R, E, Sc))  # 1/k
+    iSd, iV = 1.0 / Sd, 1.0 / V
+    Vk = V * ik
+    iq = Sd / Vk  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
+    a0 = A / Sc
+    dev = a0 * math.sqrt(a0) * iq - 1.0  # k a0^1.5/F0 - 1
+    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
+    ok, Se, Ve = rigid_taylor(Sd, V, c, 0.0, T, rtol)
+    if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
+        return False, S, A, v
+    iSe, iVe = 1.0 / Se, 1.0 / Ve
+    dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
+    # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
+    # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
+    ca, u = ck * Aq * iSd, c * iV
+    ca2 = ca * ca * (1.0 / 27.0)
+    x0 = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    b0 = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    ca, u = ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe  # a at the end to dq^3
+    ca2 = ca * ca * (1.0 / 27.0)
+    xe = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
+    be = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
+    iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
+    xm = max(abs(x0), abs(xe))
+    # the estimate: the second-order term's size, the trapezoid's error (|fe - f0|/2 for a monotone
+    # integrand), and the change of F0 that the correction's shift of (S, V) causes (not followed)
+    est = max(b0, be) + 0.5 * abs(fe - f0) * iF + xm * c * T * iSe * (0.5 + V * T * iSe * (1.0 / 6.0))
+    if not est <= tol:
+        return False, S, A, v
+    z = Aq * iq
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
+    # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
+    # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
+    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
+    lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
+        s = -math.expm1(-lamT) / lamT
+        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    if not lag <= tol - est:
+        return False, S, A, v
+    iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
+    Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
+    Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
+    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
+    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
+    Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
+    return True, Se * Sc, Sc * Ae, Ve * v0

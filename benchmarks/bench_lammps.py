@@ -90,6 +90,8 @@ def measure(n, gap, seed, wet, warm, steps, threads=1):
     t = time.perf_counter()
     lmp.command(f"run {steps}")
     wall = time.perf_counter() - t
+    if coupling is not None:
+        coupling.check()
     out = {"steps_per_s": steps / wall}
     if coupling is not None:
         out.update(pairs_per_step=(c.pair_steps - p0) / steps, callback_share=(c.seconds - s0) / wall,

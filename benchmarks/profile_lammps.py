@@ -60,6 +60,8 @@ def main(argv=None):
         t = time.perf_counter()
         lmp.command(f"run {args.steps}")
         per = (time.perf_counter() - t) / args.steps * 1e3
+        if coupling is not None:
+            coupling.check()
         print(f"{'wet' if wet else 'native'}: {per:.3f} ms per step")
         if wet:
             pairs = (coupling.counters.pair_steps - p0) / args.steps

@@ -143,7 +143,7 @@ def main(argv=None):
     coupling, law, radii, info = setup(lmp, n=args.n, dt=args.dt, seed=args.seed, drag=not args.no_drag,
                                        observer=observe, threads=threads)
     t0 = time.perf_counter()
-    lmp.command(f"run {args.steps}")
+    coupling.run(args.steps)
     wall = time.perf_counter() - t0
     x = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(-1, 3)  # by id, on every rank
     st = np.empty(0)
@@ -152,7 +152,7 @@ def main(argv=None):
         st = law.impact_numbers(ti - 1, np.where(tj < 0, -1, tj - 1), v)[0]
     tmp = Path(f".lammps_bed_impacts.{rank}.npy")
     np.save(tmp, st)
-    lmp.command("run 0")  # every rank has written its impacts
+    coupling.run(0)  # every rank has written its impacts
     summary = coupling.summary()
     lmp.close()
     if rank != 0:

@@ -75,7 +75,7 @@ def run(radius=1e-3, velocity=0.5, cutoff=20e-6, fluid="silicone-oil-100cSt", ma
                            f"velocity high set 0 0 {-velocity / 2}"])
     coupling = LammpsCoupling(lmp, WetLaw(law), wall_z=0.0 if wall else None, observer=observe)
     for _ in range(max_steps // 100):
-        lmp.command("run 100")
+        coupling.run(100)
         if separated(seen):
             break
     lmp.close()

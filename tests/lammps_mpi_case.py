@@ -1,6 +1,6 @@
 """A small wet collision run in LAMMPS for tests/test_lammps.py, run by ``mpiexec -n 1`` and ``-n 2``.
 
-    mpiexec -n 2 python tests/lammps_mpi_case.py OUT.npy [SORT]
+    mpiexec -n 2 python tests/lammps_mpi_case.py OUT.npy [SORT [NLAW]]
 
 24 glass beads (radius 0.5 mm) in 10 cSt silicone oil on a 4 x 2 x 3 grid,
 with seeded random velocities of 0.1-0.3 m/s and gravity, collide with each
@@ -10,6 +10,8 @@ in the film cross the ranks' boundary (an atom migrates) and the periodic face
 (an atom is re-imaged); a 25th bead crosses the ranks' boundary in the film of
 the wall, so that its state is taken from the slots on the second rank. LAMMPS
 sorts its atoms every ``SORT`` steps (``atom_modify sort``; default 0, never).
+``NLAW`` (default 25): the particles the law is given (fewer: a pair it cannot
+step, which must stop the run).
 Each rank prints its coupling counters and whether its atoms are in id order (a JSON line); rank 0 writes the
 positions and velocities by atom id (``OUT.npy``: rows id-1, columns x y z vx
 vy vz).
@@ -31,9 +33,9 @@ from ehdcollide.io.params import fluid, material
 R, CUTOFF, STEPS, DRIFT = 0.5e-3, 20e-6, 2000, 2.0
 
 
-def main(out, sort=0):
+def main(out, sort=0, nlaw=25):
     glass, oil = material("glass"), fluid("silicone-oil-10cSt")
-    law = WetContact(Particles(radius=np.full(25, R), E=glass.E, nu=glass.nu, density=glass.density),
+    law = WetContact(Particles(radius=np.full(nlaw, R), E=glass.E, nu=glass.nu, density=glass.density),
                      oil.viscosity, CUTOFF, roughness=0.0, wall=dict(E=math.inf, nu=glass.nu))
     rng = np.random.default_rng(7)
     pitch = 2 * R + 40e-6
@@ -60,7 +62,11 @@ def main(out, sort=0):
         "fix nve all nve/sphere", "fix grav all gravity 9.81 vector 0 0 -1", "timestep 2e-7",
     ])
     coupling = LammpsCoupling(lmp, WetLaw(law), wall_z=0.0)
-    lmp.command(f"run {STEPS}")
+    try:
+        coupling.run(STEPS)
+    except Exception:
+        lmp.close()
+        raise
     xs = np.ctypeslib.as_array(lmp.gather_atoms("x", 1, 3)).reshape(-1, 3)
     vs = np.ctypeslib.as_array(lmp.gather_atoms("v", 1, 3)).reshape(-1, 3)
     rank = lmp.extract_setting("world_rank")

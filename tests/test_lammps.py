@@ -54,15 +54,20 @@ def test_two_body_restitution_matches_collide(wall, fluid, velocity):
     assert out["restitution_lammps"] == pytest.approx(out["restitution_collide"], abs=1e-3)
 
 
-def _mpi_case(tmp_path, ranks, sort=0):
-    """Run tests/lammps_mpi_case.py on ``ranks`` ranks: (positions and velocities, the ranks' counters)."""
+def _mpiexec(ranks, *args):
+    """``mpiexec -n ranks python tests/lammps_mpi_case.py args``: the finished process."""
     mpiexec = Path(sys.executable).parent / "mpiexec"
     if not mpiexec.exists():
         pytest.skip(f"no mpiexec next to {sys.executable} (the mpich wheel puts one there)")
     env = dict(os.environ, PYTHONPATH=str(ROOT / "src"), NUMBA_NUM_THREADS="1")
+    return subprocess.run([str(mpiexec), "-n", str(ranks), sys.executable, str(ROOT / "tests" / "lammps_mpi_case.py"),
+                           *map(str, args)], env=env, capture_output=True, text=True, timeout=300)
+
+
+def _mpi_case(tmp_path, ranks, sort=0):
+    """Run tests/lammps_mpi_case.py on ``ranks`` ranks: (positions and velocities, the ranks' counters)."""
     out = tmp_path / f"run{ranks}-{sort}.npy"
-    done = subprocess.run([str(mpiexec), "-n", str(ranks), sys.executable, str(ROOT / "tests" / "lammps_mpi_case.py"),
-                           str(out), str(sort)], env=env, capture_output=True, text=True, timeout=300)
+    done = _mpiexec(ranks, out, sort)
     assert done.returncode == 0, done.stderr[-2000:]
     counters = [json.loads(m) for m in re.findall(r"\{[^{}]*\}", done.stdout)]  # lines of ranks may interleave
     assert len(counters) == ranks
@@ -92,3 +97,19 @@ def test_pair_states_survive_lammps_sorting_its_atoms(tmp_path):
     (s0, r0), (s1, r1) = _mpi_case(tmp_path, 1), _mpi_case(tmp_path, 1, sort=50)
     assert r0[0]["ids_in_order"] and not r1[0]["ids_in_order"]  # the sorts reordered the atoms
     _same_trajectory(s0, s1, "sorted every 50 steps vs never")
+
+
+def test_a_law_that_fails_stops_the_run(tmp_path):
+    # the law is given 24 particles for 25 atoms
+    sys.path.insert(0, str(ROOT / "tests"))
+    try:
+        import lammps_mpi_case
+    finally:
+        sys.path.pop(0)
+    # one process: the run ends at that step and coupling.run raises the error
+    with pytest.raises(ValueError, match="atom ids 25 and .*beyond the law's 24 particles"):
+        lammps_mpi_case.main(tmp_path / "unused.npy", 0, 24)
+    # two ranks: the job is aborted with the message (one rank cannot end a run all ranks share)
+    done = _mpiexec(2, tmp_path / "unused.npy", 0, 24)
+    assert done.returncode != 0
+    assert "the wet contact law failed" in done.stderr and "atom ids 25 and" in done.stderr

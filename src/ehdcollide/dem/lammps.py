@@ -42,6 +42,7 @@ from __future__ import annotations
 import ctypes
 import math
 import os
+import sys
 import time
 from dataclasses import dataclass, field
 from importlib import metadata
@@ -56,6 +57,8 @@ from ehdcollide.dem.pairs import C_V0, OUT
 
 #: The MPI library the lammps wheel is linked against (MPICH ABI).
 MPI_SONAME = "libmpi.so.12"
+#: ``MPI_COMM_WORLD`` in the MPICH ABI (a constant handle).
+MPICH_COMM_WORLD = 0x44000000
 
 
 def mpi_library() -> str:
@@ -194,6 +197,8 @@ class LammpsCoupling:
         self.slots = int(slots)
         self.observer = observer
         self.counters = Counters()
+        #: the exception that stopped the law, or None (see :meth:`check`)
+        self.error = None
         self.columns = slot_columns(self.slots, law.nfields)
         self._law_args = law.kernel_args()
         self._last_step = None
@@ -287,6 +292,34 @@ class LammpsCoupling:
         return near_faces(X, nlocal, ntot, lo, hi, interior, within)
 
     def _callback(self, caller, ntimestep, nlocal, tag, x, f):
+        """The fix's callback. LAMMPS prints and ignores an exception raised here and goes on with
+        the forces as they were, so an error stops the run instead: one rank ends the run
+        (``force_timeout``; :meth:`run` or :meth:`check` then raise the error), several ranks
+        abort the MPI job with the message (one rank alone cannot end a run that all share)."""
+        if self.error is None:
+            try:
+                return self._step(ntimestep, nlocal, f)
+            except Exception as exc:  # (re-raised by check(), or the job is aborted with it)
+                self.error = exc
+        f[:nlocal] = 0.0
+        if self.lmp.extract_setting("world_size") > 1:
+            rank = self.lmp.extract_setting("world_rank")
+            print(f"ehdcollide, rank {rank}: the wet contact law failed at step {ntimestep}: "
+                  f"{type(self.error).__name__}: {self.error}", file=sys.stderr, flush=True)
+            ctypes.CDLL(mpi_library()).MPI_Abort(MPICH_COMM_WORLD, 1)
+        self.lmp.force_timeout()
+
+    def run(self, steps):
+        """``run steps`` in LAMMPS, then :meth:`check`."""
+        self.lmp.command(f"run {int(steps)}")
+        self.check()
+
+    def check(self):
+        """Raise the error that stopped the law (and the run), if any."""
+        if self.error is not None:
+            raise self.error
+
+    def _step(self, ntimestep, nlocal, f):
         t0 = time.perf_counter()
         lmp = self.lmp
         ntot = nlocal + lmp.extract_global("nghost")
@@ -350,5 +383,6 @@ class LammpsCoupling:
         return {"steps": c.steps, "pair_steps": c.pair_steps, "lists": c.lists, "dropped": c.dropped,
                 "recovered": c.recovered,
                 "no_slot": c.no_slot, "flagged": c.flagged, "status_seen": sorted(c.status_seen),
-                "callback_s": round(c.seconds, 4), "advance_s": round(c.advance_seconds, 4)}
+                "callback_s": round(c.seconds, 4), "advance_s": round(c.advance_seconds, 4),
+                "error": None if self.error is None else f"{type(self.error).__name__}: {self.error}"}
 

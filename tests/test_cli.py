@@ -8,20 +8,14 @@ import time
 
 import pytest
 
-from ehdcollide.cli import main
+from cli_run import run_cli
 
 KEYS = {"model", "St", "eps", "restitution", "restitution_at_S0", "rebound", "escaped",
         "max_deformation", "min_gap"}
 
 
-def run(capsys, *args):
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def test_json_dimensionless(capsys):
-    code, out, _ = run(capsys, "collide", "--model", "lat", "--St", "5", "--eps", "0.01", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--model", "lat", "--St", "5", "--eps", "0.01", "--json")
     d = json.loads(out)
     assert code == 0 and KEYS | {"ck"} <= d.keys()
     assert d["ck"] == 0.25 and d["rebound"] is True and 0.3 < d["restitution"] < 0.45
@@ -32,8 +26,8 @@ def test_json_dimensionless(capsys):
 
 
 def test_json_physical(capsys):
-    code, out, _ = run(capsys, "collide", "--material", "glass", "--fluid", "water", "--radius", "1mm",
-                       "--velocity", "0.05m/s", "--gap", "10um", "--wall", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--material", "glass", "--fluid", "water", "--radius", "1mm",
+                           "--velocity", "0.05m/s", "--gap", "10um", "--wall", "--json")
     d = json.loads(out)
     assert code == 0 and KEYS <= d.keys() and "si" in d
     assert d["si"]["separating_velocity_m_s"] == pytest.approx(d["restitution"] * 0.05)
@@ -41,7 +35,7 @@ def test_json_physical(capsys):
 
 def test_readable_and_files(capsys, tmp_path):
     csv, png = tmp_path / "h.csv", tmp_path / "h.png"
-    code, out, _ = run(capsys, "collide", "--St", "5", "--eps", "0.01", "--csv", str(csv), "--plot", str(png))
+    code, out, _ = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", "--csv", str(csv), "--plot", str(png))
     assert code == 0 and "restitution" in out
     lines = csv.read_text().splitlines()
     assert lines[0].startswith("# ehdcollide") and lines[2].startswith("t [S0/v0],S [S0],v [v0]")
@@ -69,7 +63,7 @@ def test_readable_and_files(capsys, tmp_path):
     (["--material", "glass", "--E", "-3GPa", "--radius", "1mm", "--velocity", "1m/s", "--gap", "1um"], "E"),
 ])
 def test_bad_input_is_one_line_exit_2(capsys, args, word):
-    code, out, err = run(capsys, "collide", *args)
+    code, out, err = run_cli(capsys, "collide", *args)
     assert code == 2 and out == ""
     assert len(err.strip().splitlines()) == 1 and word in err and "Traceback" not in err
 
@@ -82,8 +76,8 @@ def test_console_script_runs():
 
 def test_model_warnings_reach_the_json_not_stderr(capsys):
     # A deliberately coarse ehd grid is flagged as under-resolved.
-    code, out, err = run(capsys, "collide", "--model", "ehd", "--St", "5", "--eps", "0.01",
-                         "--set", "n_grid=60", "--set", "rtol=1e-3", "--json")
+    code, out, err = run_cli(capsys, "collide", "--model", "ehd", "--St", "5", "--eps", "0.01",
+                             "--set", "n_grid=60", "--set", "rtol=1e-3", "--json")
     d = json.loads(out)
     assert code == 0 and err == ""
     assert d["status"] != "ok" and any("under-resolved" in w for w in d["warnings"])
@@ -95,7 +89,7 @@ FAILING = ("collide", "--model", "ehd", "--St", "5", "--eps", "0.01", "--set", "
 
 
 def test_failed_run_json_nulls_exit_1_one_line(capsys):
-    code, out, err = run(capsys, *FAILING, "--json")
+    code, out, err = run_cli(capsys, *FAILING, "--json")
     d = json.loads(out)
     assert code == 1 and d["status"] == "failed" and isinstance(d["failure"], str)
     for key in ("restitution", "restitution_at_S0", "rebound", "escaped", "max_deformation", "min_gap"):
@@ -107,7 +101,7 @@ def test_failed_run_json_nulls_exit_1_one_line(capsys):
 
 def test_failed_run_readable_shows_no_result_and_writes_no_files(capsys, tmp_path):
     csv, png = tmp_path / "h.csv", tmp_path / "h.png"
-    code, out, err = run(capsys, *FAILING, "--csv", str(csv), "--plot", str(png))
+    code, out, err = run_cli(capsys, *FAILING, "--csv", str(csv), "--plot", str(png))
     assert code == 1 and "failed" in out and "max_steps" in out
     assert "restitution" not in out and "rebound" not in out
     assert not csv.exists() and not png.exists()
@@ -117,11 +111,11 @@ def test_failed_run_readable_shows_no_result_and_writes_no_files(capsys, tmp_pat
 
 def test_warning_run_prints_its_warnings_once_exit_0(capsys):
     # lat at St = 100, eps = 1e-4: the film closes as the deformation relaxes (a bound, not a value)
-    code, out, err = run(capsys, "collide", "--St", "100", "--eps", "1e-4", "--json")
+    code, out, err = run_cli(capsys, "collide", "--St", "100", "--eps", "1e-4", "--json")
     d = json.loads(out)
     assert code == 0 and err == "" and d["status"] == "warning" and d["failure"] is None
     assert d["warnings"] and d["restitution"] is not None
-    code, out, err = run(capsys, "collide", "--St", "100", "--eps", "1e-4")
+    code, out, err = run_cli(capsys, "collide", "--St", "100", "--eps", "1e-4")
     assert code == 0 and err == "" and "restitution coefficient" in out
     assert out.count("warning: ") == len(d["warnings"]) and "film closes" in out
 
@@ -147,7 +141,7 @@ def test_bad_output_path_exit_2_before_computing(capsys, monkeypatch, tmp_path, 
     (tmp_path / "d.csv").mkdir()
     args = [a.format(missing=tmp_path / "nope", tmp=tmp_path) for a in args]
     t0 = time.perf_counter()
-    code, out, err = run(capsys, "collide", "--St", "5", "--eps", "0.01", *args)
+    code, out, err = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", *args)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert all(w in err for w in words) and "internal error" not in err
     assert time.perf_counter() - t0 < 10  # no solve (the ehd model's import is the slow part)
@@ -160,7 +154,7 @@ def test_unwritable_folder_exit_2(capsys, tmp_path):
     ro.mkdir()
     ro.chmod(0o500)
     try:
-        code, _, err = run(capsys, "collide", "--St", "5", "--eps", "0.01", "--csv", str(ro / "h.csv"))
+        code, _, err = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", "--csv", str(ro / "h.csv"))
     finally:
         ro.chmod(0o700)
     assert code == 2 and "--csv" in err and "permission" in err
@@ -195,14 +189,14 @@ PHYS = ["--material", "glass", "--radius", "1mm", "--velocity", "1m/s", "--gap",
 ])
 def test_negative_values_reach_validation(capsys, monkeypatch, tmp_path, args, word):
     monkeypatch.chdir(tmp_path)
-    code, out, err = run(capsys, *args)
+    code, out, err = run_cli(capsys, *args)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1
     assert word in err and "expected one argument" not in err
 
 
 def test_unknown_options_are_still_refused(capsys):
     for extra in ("-x", "--bogus"):
-        code, _, err = run(capsys, "collide", "--St", "5", "--eps", "0.01", extra)
+        code, _, err = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", extra)
         assert code == 2 and "unrecognized arguments" in err and extra in err
 
 
@@ -218,12 +212,12 @@ def test_unknown_options_are_still_refused(capsys):
     (["--model", "rigid", "--set", "rtol=1e-6"], "rtol"),
 ])
 def test_bad_set_exit_2_naming_it(capsys, args, word):
-    code, out, err = run(capsys, "collide", "--St", "5", "--eps", "0.01", *args)
+    code, out, err = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", *args)
     assert code == 2 and out == "" and len(err.strip().splitlines()) == 1 and word in err
 
 
 def test_set_reaches_the_model(capsys):
-    code, out, _ = run(capsys, "collide", "--St", "5", "--eps", "0.01", "--set", "ck=0.5", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--St", "5", "--eps", "0.01", "--set", "ck=0.5", "--json")
     d = json.loads(out)
     assert code == 0 and d["ck"] == 0.5
     assert d["restitution"] == pytest.approx(0.4372, abs=1e-4)  # docs/figures.md: 0.4372 with ck = 0.5

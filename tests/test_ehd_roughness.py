@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_run import run_cli
 from ehdcollide import collide
 from ehdcollide.core.errors import InputError
 from ehdcollide.models.ehd import contact
@@ -125,27 +126,19 @@ def test_bad_roughness_is_an_input_error(bad):
         collide(5.0, 1e-3, model="ehd", **bad)
 
 
-def _cli(capsys, *args):
-    from ehdcollide.cli import main
-
-    code = main(list(args))
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 def test_cli_roughness_for_ehd(capsys):
-    code, out, _ = _cli(capsys, "collide", "--model", "ehd", "--radius", "1mm", "--velocity", "0.5m/s",
-                        "--gap", "100um", "--material", "steel", "--fluid", "silicone-oil-100cSt", "--wall",
-                        "--roughness", "0.1um", "--e-dry", "0.8", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--model", "ehd", "--radius", "1mm", "--velocity", "0.5m/s",
+                           "--gap", "100um", "--material", "steel", "--fluid", "silicone-oil-100cSt", "--wall",
+                           "--roughness", "0.1um", "--e-dry", "0.8", "--json")
     assert code == 0
     s = json.loads(out)
     assert s["inputs"]["roughness_m"] == pytest.approx(1e-7)
     used = s["inputs"]["dimensionless_options"]
     assert used["roughness"] == pytest.approx(1e-3) and used["e_dry"] == 0.8
     assert s["roughness"] == used["roughness"] and s["e_dry"] == 0.8
-    code, out, _ = _cli(capsys, "collide", "--model", "ehd", "--St", str(ST), "--eps", "1e-10",
-                        "--set", f"roughness={H_A}", "--set", f"e_dry={E_DRY}", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--model", "ehd", "--St", str(ST), "--eps", "1e-10",
+                           "--set", f"roughness={H_A}", "--set", f"e_dry={E_DRY}", "--json")
     assert code == 0
     assert json.loads(out)["restitution_at_S0"] == pytest.approx(rigid_restitution_at_S0(ST, H_A, E_DRY), abs=1.5e-3)
-    code, _, err = _cli(capsys, "collide", "--model", "ehd", "--St", "3", "--eps", "1e-3", "--e-dry", "0.5")
+    code, _, err = run_cli(capsys, "collide", "--model", "ehd", "--St", "3", "--eps", "1e-3", "--e-dry", "0.5")
     assert code == 2 and "e_dry" in err and len(err.strip().splitlines()) == 1

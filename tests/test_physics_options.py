@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from cli_run import run_cli
 from ehdcollide import collide
 from ehdcollide.core.errors import InputError
 from ehdcollide.models import cavitation, drag, rigid_phase, roughness
@@ -220,19 +221,11 @@ def test_physical_conversions():
 
 
 # -- command line ----------------------------------------------------------
-def _cli(capsys, *args):
-    from ehdcollide.cli import main
-
-    code = main(list(args))
-    out = capsys.readouterr()
-    return code, out.out, out.err
-
-
 def test_cli_physical_flags_and_json_echo(capsys):
-    code, out, _ = _cli(capsys, "collide", "--model", "rigid", "--radius", "1mm", "--velocity", "0.5m/s",
-                        "--gap", "100um", "--material", "steel", "--fluid", "silicone-oil-100cSt", "--wall",
-                        "--roughness", "1um", "--e-dry", "0.8", "--cavitation-pressure", "-1bar",
-                        "--drag", "full", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--model", "rigid", "--radius", "1mm", "--velocity", "0.5m/s",
+                           "--gap", "100um", "--material", "steel", "--fluid", "silicone-oil-100cSt", "--wall",
+                           "--roughness", "1um", "--e-dry", "0.8", "--cavitation-pressure", "-1bar",
+                           "--drag", "full", "--json")
     assert code == 0
     s = json.loads(out)
     assert s["inputs"]["roughness_m"] == pytest.approx(1e-6)
@@ -246,22 +239,22 @@ def test_cli_physical_flags_and_json_echo(capsys):
 
 
 def test_cli_dimensionless_set_and_refusals(capsys):
-    code, out, _ = _cli(capsys, "collide", "--model", "rigid", "--St", "30", "--eps", "1e-3",
-                        "--set", "roughness=0.01", "--e-dry", "0.5", "--json")
+    code, out, _ = run_cli(capsys, "collide", "--model", "rigid", "--St", "30", "--eps", "1e-3",
+                           "--set", "roughness=0.01", "--e-dry", "0.5", "--json")
     assert code == 0
     s = json.loads(out)
     assert s["restitution_at_S0"] == pytest.approx(roughness.rigid_restitution_at_S0(30.0, 0.01, 0.5), rel=1e-12)
     for args, word in ((("--roughness", "1e-6"), "--roughness"), (("--set", "roughness=1.5"), "roughness"),
                        (("--e-dry", "0"), "e_dry"), (("--drag", "full"), "gap_ratio"),
                        (("--set", "cavitation_pressure=1"), "cavitation_pressure")):
-        code, _, err = _cli(capsys, "collide", "--model", "lat", "--St", "3", "--eps", "1e-3", *args)
+        code, _, err = run_cli(capsys, "collide", "--model", "lat", "--St", "3", "--eps", "1e-3", *args)
         assert code == 2 and word in err and len(err.strip().splitlines()) == 1
-    code, _, err = _cli(capsys, "collide", "--model", "lat", "--radius", "1mm", "--velocity", "0.5m/s",
-                        "--gap", "100um", "--material", "steel", "--roughness", "0.2mm")
+    code, _, err = run_cli(capsys, "collide", "--model", "lat", "--radius", "1mm", "--velocity", "0.5m/s",
+                           "--gap", "100um", "--material", "steel", "--roughness", "0.2mm")
     assert code == 2 and "roughness" in err
     # Only ehd carries piezoviscosity: refused by name elsewhere (ehd's roughness: test_ehd_roughness.py).
-    code, _, err = _cli(capsys, "collide", "--model", "lat", "--radius", "1mm", "--velocity", "0.5m/s",
-                        "--gap", "100um", "--material", "steel", "--pressure-viscosity", "2e-8")
+    code, _, err = run_cli(capsys, "collide", "--model", "lat", "--radius", "1mm", "--velocity", "0.5m/s",
+                           "--gap", "100um", "--material", "steel", "--pressure-viscosity", "2e-8")
     assert code == 2 and "pressure_viscosity: not an option of model 'lat'" in err
 
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import ehdcollide
+from cli_run import run_cli
 from ehdcollide.core import outcome
 from ehdcollide.core.errors import InputError
 from ehdcollide.dem.batch import collide_many
@@ -253,25 +254,17 @@ def test_progress_lines(capsys, monkeypatch):
 
 
 # -- the command ------------------------------------------------------------
-def cli(capsys, *args):
-    from ehdcollide.cli import main
-
-    code = main(list(args))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 def test_map_command(capsys, tmp_path):
     out, png = tmp_path / "m.nc", tmp_path / "m.png"
-    code, stdout, _ = cli(capsys, "map", "--model", "lat", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log",
-                          "--ck", "0.25", "--out", str(out), "--plot", str(png), "--json")
+    code, stdout, _ = run_cli(capsys, "map", "--model", "lat", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log",
+                              "--ck", "0.25", "--out", str(out), "--plot", str(png), "--json")
     d = json.loads(stdout)
     assert code == 0 and d["points"] == 48 and d["computed"] == 48 and d["stick"] + d["rebound"] == 48
     assert d["stick"] > 0 and d["rebound"] > 0 and png.stat().st_size > 10_000
     ds = open_map(out)
     assert "--ck 0.25" in ds.attrs["command"] and ds.attrs["option_ck"] == 0.25
-    code, stdout, _ = cli(capsys, "map", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log", "--ck", "0.25",
-                          "--out", str(out), "--resume")
+    code, stdout, _ = run_cli(capsys, "map", "--St", "0.5:100:8:log", "--eps", "1e-5:1e-1:6:log", "--ck", "0.25",
+                              "--out", str(out), "--resume")
     assert code == 0 and "computed 0, from the journal 48" in stdout
 
 
@@ -288,7 +281,7 @@ def test_map_command(capsys, tmp_path):
     (["--St", "1", "--eps", "1e-3", "--model", "ehd", "--set", "rtol=abc"], "rtol"),
 ])
 def test_map_command_errors(capsys, tmp_path, args, words):
-    code, _, err = cli(capsys, "map", "--out", str(tmp_path / "x.nc"), *args)
+    code, _, err = run_cli(capsys, "map", "--out", str(tmp_path / "x.nc"), *args)
     assert code == 2 and words in err and len(err.strip().splitlines()) == 1
 
 
@@ -365,7 +358,7 @@ def test_signal_to_the_map_process(tmp_path, signum, code):
 def test_map_output_paths(capsys, tmp_path, name, option, words):
     out = str(tmp_path / (name if option == "--out" else "m.nc"))
     plot = ["--plot", str(tmp_path / name)] if option == "--plot" else []
-    code, _, err = cli(capsys, "map", "--model", "ehd", "--St", "1:10:3", "--eps", "1e-3", "--out", out, *plot)
+    code, _, err = run_cli(capsys, "map", "--model", "ehd", "--St", "1:10:3", "--eps", "1e-3", "--out", out, *plot)
     assert code == 2 and err.startswith(f"ehd: error: {option}:") and words in err
     assert len(err.strip().splitlines()) == 1
     assert not os.listdir(tmp_path) or os.listdir(tmp_path) == ["nodir"]  # nothing computed, nothing written

@@ -39,6 +39,7 @@ STAGES = {OUT_OF_RANGE: "out of range", FILM_APPROACH: "film, approach", FILM_RE
 
 assert (LAT, RIGID) == (systems.LAT, systems.RIGID)
 
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _event(phase, x0, x1, x2, f0, k, St, Aref, ya):
     """The event at a sub-step's end (``x``, ``f0 = x0'``): 0 none, 1 the deformation has
@@ -173,8 +174,6 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St,
     return dA, hsub
 
 
-#: eq. (29) for the fast path, compiled with ``afn``: ``R**1.5`` and ``S0**2.5`` by ``sqrt`` (``pow`` takes
-#: four times as long), as the fast path had it when it was compiled with ``afn`` itself.
 @njit(cache=True, inline="always", error_model="numpy")
 def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
     """Write the row of a film pair stepped by :func:`fast_step`; ``(force, status, 1)``."""
@@ -229,15 +228,14 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
     subs = 0
     flag = 0
     Kh = 4.0 / 3.0 * E * math.sqrt(R)  # Hertz, F = Kh delta^1.5 (eq. 10)
-    known = False  # St, k, Aref computed at v0
     St = k = Aref = 0.0
+    if phase != OUT:  # eqs. (28, 10, 29): the pair's numbers at its v0 (anew where v0 is set anew, below)
+        St, k, Aref = _numbers(m, v0, eta, R, E, Sc)
     if phase != OUT and follow:  # move the pair with the DEM positions
         corr = gap - gnext
         if phase == SOLID:
             A -= corr
         elif phase == LAT:
-            St, k, Aref = _numbers(m, v0, eta, R, E, Sc)  # eqs. (28, 10, 29): the film's numbers at v0
-            known = True
             dA, hsub = _follow_deformation(h, A, ssw, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St, Aref)
             A += dA
             h += corr + dA
@@ -261,13 +259,10 @@ def _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, c
             h = Sc
         v0 = abs(v) if v != 0.0 else 1e-9 * Sc / dt
         St, k, Aref = _numbers(m, v0, eta, R, E, Sc)
-        known = True
         hsub = 1e-3 * Sc / v0 * min(1.0, St)
         if h <= ha:
             phase, A, onset, h = SOLID, ha - h, 0.0, ha
     t0 = Sc / v0
-    if not known:
-        St, k, Aref = _numbers(m, v0, eta, R, E, Sc)  # F_e = k alpha^1.5, dimensionless
     ya = math.log(ha / Sc) if ha > 0.0 else -math.inf
     pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
     if phase == OUT:

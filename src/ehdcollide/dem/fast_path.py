@@ -67,6 +67,22 @@ def floored(S, V, pic):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _manifold_correction(ca, u):
+    """``(x, b)`` on the LAT film's slow manifold at ``ca = ck a``, ``u = 1/(St V)`` (:func:`fast_step`):
+    ``x = e1 - e2``, ``F = F0 (1 - x)``, and ``b`` the size of its second-order term ``e2``."""
+    ca2 = ca * ca * (1.0 / 27.0)
+    return (ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u)),
+            ca2 * (145.0 + u * (128.0 + 16.0 * u)))
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _lag(rel, s, follow):
+    """The bound of a deviation ``rel`` from the manifold on the mean force, its share ``s`` counted twice
+    (with ``follow`` times ``min(1, 2 s)``; :func:`fast_step`)."""
+    return 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
     """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
 
@@ -137,14 +153,8 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
     # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
     # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
-    ca, u = ck * Aq * iSd, c * iV
-    ca2 = ca * ca * (1.0 / 27.0)
-    x0 = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
-    b0 = ca2 * (145.0 + u * (128.0 + 16.0 * u))
-    ca, u = ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe  # a at the end to dq^3
-    ca2 = ca * ca * (1.0 / 27.0)
-    xe = ca * (5.0 - 2.0 * u) * (1.0 / 3.0) - ca2 * (145.0 - u * (128.0 - 16.0 * u))
-    be = ca2 * (145.0 + u * (128.0 + 16.0 * u))
+    x0, b0 = _manifold_correction(ck * Aq * iSd, c * iV)
+    xe, be = _manifold_correction(ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe)  # a to dq^3
     f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
     iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
     xm = max(abs(x0), abs(xe))
@@ -158,11 +168,9 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
     # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
     # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
-    s = 1.0 / max(lamT, 1.0)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
-    lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+    lag = _lag(rel, 1.0 / max(lamT, 1.0), follow)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
     if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
-        s = -math.expm1(-lamT) / lamT
-        lag = 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
+        lag = _lag(rel, -math.expm1(-lamT) / lamT, follow)
     if not lag <= tol - est:
         return False, S, A, v
     iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and

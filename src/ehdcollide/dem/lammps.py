@@ -53,7 +53,7 @@ import numpy as np
 from ehdcollide.dem.kernel import NONFINITE, SUBSTEP_LIMIT
 from ehdcollide.dem.lammps_pairs import find_pairs, max_speed, moved_beyond, same_tags
 from ehdcollide.dem.lammps_step import BAD_PAIR, advance, near_faces, pair_keys, slot_columns, store_back
-from ehdcollide.dem.pairs import C_V0, OUT
+from ehdcollide.dem.pairs import OUT, PairState
 
 #: The MPI library the lammps wheel is linked against (MPICH ABI).
 MPI_SONAME = "libmpi.so.12"
@@ -251,8 +251,7 @@ class LammpsCoupling:
                 break
             self._cap *= 4
         keys = pair_keys(T, nlocal, ci, cj)
-        rows = np.zeros((len(keys), self.law.nfields))
-        rows[:, C_V0] = 1.0
+        rows = PairState.empty(len(keys), 0.0).rows()  # out of range until carried over
         last = np.zeros(len(keys))
         fresh = np.ones(len(keys), np.bool_)
         old_keys, carried = self._keys, np.zeros(len(self._keys), np.bool_)

@@ -120,6 +120,14 @@ def _from_slots(store, nslots, holder, partner, stamp, row, last, k):
     return True
 
 
+@njit(cache=True, inline="always")
+def _reset(row):
+    """A row out of range (:meth:`ehdcollide.dem.pairs.PairState.empty`)."""
+    for c in range(row.shape[0]):
+        row[c] = 0.0
+    row[C_V0] = 1.0
+
+
 @njit(parallel=True, cache=True, error_model="numpy")
 def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt, replay, previous,
             inv_R, inv_m, comp, wall_inv_m, wall_comp, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol,
@@ -137,7 +145,6 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
     particle of atom tag ``t`` is ``t - 1`` of ``inv_R``, ``inv_m``, ``comp``.
     Returns the number of states taken from the slots.
     """
-    nf = rows.shape[1]
     npart = inv_R.shape[0]
     recovered = 0
     for k in prange(ci.shape[0]):
@@ -149,9 +156,7 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
                     0 <= b < nlocal and _from_slots(store, nslots, b, tag[a], previous, row, last, k)):
                 recovered += 1
             else:
-                for c in range(nf):
-                    row[c] = 0.0
-                row[C_V0] = 1.0
+                _reset(row)
                 last[k] = 0.0
             fresh[k] = False
         if b < 0:
@@ -173,9 +178,7 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
             nrm[k, 0], nrm[k, 1], nrm[k, 2] = sgn * ex, sgn * ey, sgn * ez
         if not g < reach:
             status[k] = BEYOND if row[0] == OUT else DROPPED
-            for c in range(nf):
-                row[c] = 0.0
-            row[C_V0] = 1.0
+            _reset(row)
             continue
         gap[k], vn[k] = g + 0.5 * u * dt, u
         if replay:

@@ -21,7 +21,7 @@ import bench_lammps
 
 from ehdcollide.dem import lammps
 
-PARTS = ("find_pairs", "pair_keys", "advance", "store_back", "near_faces", "max_speed", "same_tags", "moved_beyond")
+PARTS = ("find_pairs", "pair_keys", "advance", "store_back", "near_faces", "scan")
 
 
 def instrument(seconds):

@@ -50,9 +50,10 @@ def _advance(law, x, v, tag, ci, cj, rows, last, fresh, dt=1e-7, replay=False, s
                status=np.empty(m, np.int64), entered=np.empty(m, np.bool_))
     store = np.zeros((len(tag), lammps_step.slot_columns(4, NCOL))) if store is None else store
     radius = np.full(len(tag), 0.5e-3)
-    lammps_step.advance(x, v, radius, tag, store, 4, len(tag), ci, cj, 0.0, 1.05 * law.cutoff, dt, replay, -1.0,
-                        *WetLaw(law).kernel_args(), rows, last, fresh, out["gap"], out["vn"], out["nrm"],
-                        out["force"], out["status"], out["entered"])
+    out["recovered"], out["bad"] = lammps_step.advance(
+        x, v, radius, tag, store, 4, len(tag), ci, cj, 0.0, 1.05 * law.cutoff, dt, replay, -1.0,
+        *WetLaw(law).kernel_args(), rows, last, fresh, out["gap"], out["vn"], out["nrm"], out["force"],
+        out["status"], out["entered"])
     return out
 
 
@@ -89,7 +90,7 @@ def test_advance_drops_a_film_state_beyond_reach_and_flags_a_pair_it_cannot_step
     assert out["status"][0] == lammps_step.BEYOND
     x[1, 0] -= 1e-3
     out = _advance(law, x, v, np.array([1, 3], np.int32), np.array([0]), np.array([1]), rows, last, fresh)
-    assert out["status"][0] == lammps_step.BAD_PAIR  # atom id 3: the law has 2 particles
+    assert out["status"][0] == lammps_step.BAD_PAIR and out["bad"] == 1  # atom id 3: the law has 2 particles
 
 
 def test_store_back_adds_equal_and_opposite_forces_and_writes_slots_only_near_a_face():
@@ -117,9 +118,25 @@ def test_store_back_adds_equal_and_opposite_forces_and_writes_slots_only_near_a_
     rows2, last2, fresh2 = np.zeros((1, NCOL)), np.zeros(1), np.ones(1, np.bool_)
     m = 1
     buf = [np.empty(m), np.empty(m), np.empty((m, 3)), np.empty(m), np.empty(m, np.int64), np.empty(m, np.bool_)]
-    recovered = lammps_step.advance(x, v, np.full(3, 0.5e-3), tag, store, 4, 3, np.array([2]), np.array([-1]),
+    recovered, bad = lammps_step.advance(x, v, np.full(3, 0.5e-3), tag, store, 4, 3, np.array([2]), np.array([-1]),
                                     0.0, 1.05 * law.cutoff, 1e-7, True, 7.0, *WetLaw(law).kernel_args(),
                                     rows2, last2, fresh2, *buf)
-    assert recovered == 1 and np.array_equal(rows2[0], rows[1]) and last2[0] == F[1]
+    assert (recovered, bad) == (1, 0) and np.array_equal(rows2[0], rows[1]) and last2[0] == F[1]
     assert buf[3][0] == F[1]  # replay: the last force again
     assert math.isfinite(buf[0][0])
+
+
+def test_scan_finds_the_largest_speed_and_a_stale_list():
+    from ehdcollide.dem.lammps_pairs import scan
+
+    x = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]])
+    v = np.array([[0.0, 3.0, 4.0], [1.0, 0.0, 0.0], [0.0, 0.0, 0.0]])
+    tag = np.array([4, 5, 6], np.int32)
+    assert scan(x, v, tag, 3, tag.copy(), x.copy(), 0.1) == (5.0, False)
+    assert scan(x, v, tag, 3, tag[:2].copy(), x[:2].copy(), 0.1)[1]  # a list of other atoms
+    assert scan(x, v, tag, 3, tag[::-1].copy(), x.copy(), 0.1)[1]  # reordered
+    moved = x.copy()
+    moved[2, 1] += 0.06
+    assert scan(moved, v, tag, 3, tag.copy(), x, 0.05) == (5.0, True)  # moved by more than half the skin
+    v[1, 0] = math.nan
+    assert scan(x, v, tag, 3, tag.copy(), x.copy(), 0.1)[0] == -1.0

@@ -51,7 +51,7 @@ import numba
 import numpy as np
 
 from ehdcollide.dem.kernel import NONFINITE, SUBSTEP_LIMIT
-from ehdcollide.dem.lammps_pairs import find_pairs, max_speed, moved_beyond, same_tags
+from ehdcollide.dem.lammps_pairs import find_pairs, scan
 from ehdcollide.dem.lammps_step import BAD_PAIR, advance, near_faces, pair_keys, slot_columns, store_back
 from ehdcollide.dem.pairs import OUT, PairState
 
@@ -204,7 +204,7 @@ class LammpsCoupling:
         self._last_step = None
         self._cap = 1024
         self._skin = law.cutoff  # of the candidate list
-        self._tags = self._xref = None
+        self._tags, self._xref = np.zeros(0, np.int64), np.zeros((0, 3))  # of the list (module lammps_pairs.scan)
         # the candidates and their states (module lammps_step): empty until the first list
         self._ci = self._cj = self._keys = np.zeros(0, np.int64)
         self._rows, self._last, self._fresh = np.zeros((0, law.nfields)), np.zeros(0), np.zeros(0, np.bool_)
@@ -229,13 +229,6 @@ class LammpsCoupling:
             return advance(*args)
         finally:
             numba.set_num_threads(previous)
-
-    def _list_stale(self, tags, x):
-        """The candidate list no longer holds: LAMMPS has reordered or re-ghosted its atoms, or
-        an atom has moved by half the list's skin since it was built."""
-        if self._tags is None or not same_tags(tags, self._tags):
-            return True
-        return moved_beyond(x, self._xref, len(tags), 0.5 * self._skin)
 
     def _rebuild(self, X, R, T, nlocal, ntot, wall_z):
         """A new candidate list. The states are carried over by pair key, or by the two tags
@@ -329,7 +322,7 @@ class LammpsCoupling:
         store = lmp.numpy.extract_atom(f"d2_{self.fix_id}", nelem=nlocal, dim=self.columns)
         dt = lmp.extract_global("dt")
         sc = self.law.cutoff
-        vmax = max_speed(X, V, ntot)
+        vmax, stale = scan(X, V, T, ntot, self._tags, self._xref, 0.5 * self._skin)
         if not vmax >= 0.0:
             bad = ~(np.isfinite(X[:ntot]).all(axis=1) & np.isfinite(V[:ntot]).all(axis=1))
             raise FloatingPointError(f"LAMMPS passed a non-finite position or velocity (atom id "
@@ -339,17 +332,18 @@ class LammpsCoupling:
         wall_z = 0.0 if self.wall_z is None else self.wall_z
         c = self.counters
         replay = ntimestep == self._last_step  # setup of a following run: the last forces again
-        if self._list_stale(T[:ntot], X[:ntot]):
+        if stale or not self.counters.lists:
             c.dropped += self._rebuild(X, R, T, nlocal, ntot, wall_z)
         ci, cj, rows, last = self._ci, self._cj, self._rows, self._last
         nrm, gap, vn, force, status, entered = self._out
         previous = -1.0 if self._last_step is None else float(self._last_step)
         t1 = time.perf_counter()
-        c.recovered += self._advance(X, V, R, T, store, self.slots, nlocal, ci, cj, wall_z, reach, dt, replay,
+        recovered, bad = self._advance(X, V, R, T, store, self.slots, nlocal, ci, cj, wall_z, reach, dt, replay,
                                      previous, *self._law_args, rows, last, self._fresh, gap, vn, nrm, force,
                                      status, entered)
         c.advance_seconds += time.perf_counter() - t1
-        if (status == BAD_PAIR).any():
+        c.recovered += recovered
+        if bad:
             k = int(np.argmax(status == BAD_PAIR))
             ta, tb = int(T[ci[k]]), (-1 if cj[k] < 0 else int(T[cj[k]]))
             raise ValueError(f"the law cannot step the pair of atom ids {ta} and {tb}: an id beyond the "

@@ -4,10 +4,10 @@
   rank: the candidate pairs with an owned atom whose surface gap is below a
   reach, each once (owned-owned once, owned-ghost from the owned side), and
   the owned atoms near the wall plane ``z = wall_z``;
-* kept while LAMMPS keeps its atom order (:func:`same_tags`) and no atom has
-  moved by half the list's skin (:func:`moved_beyond`);
-* :func:`max_speed` -- the largest speed, which sets the reach of a step, and
-  the check that LAMMPS's positions and velocities are finite.
+* :func:`scan`, once a step: whether the list still holds (LAMMPS keeps its
+  atom order and no atom has moved by half the list's skin), the largest
+  speed, which sets the reach of a step, and the check that LAMMPS's
+  positions and velocities are finite.
 
 :mod:`ehdcollide.dem.lammps_step` steps the candidates in reach.
 """
@@ -92,36 +92,22 @@ def find_pairs(x, radius, tag, nlocal, ntotal, reach, wall_z, wall_on, cap):
 
 
 @njit(cache=True)
-def max_speed(x, v, n):
-    """Largest ``|v|`` of the first ``n`` atoms; -1 when a position or velocity is not finite."""
+def scan(x, v, tag, n, ref_tag, xref, half_skin):
+    """One pass over the first ``n`` atoms: ``(vmax, stale)``, the largest ``|v|`` (-1 when a
+    position or velocity is not finite) and whether the candidate list no longer holds:
+    LAMMPS no longer has the atoms (owned and ghost) in the order of ``ref_tag``, or one
+    has moved more than ``half_skin`` from ``xref``."""
     most = 0.0
+    stale = ref_tag.shape[0] != n
+    lim = half_skin * half_skin
     for a in range(n):
         s = v[a, 0] * v[a, 0] + v[a, 1] * v[a, 1] + v[a, 2] * v[a, 2]
         if not (math.isfinite(s) and math.isfinite(x[a, 0] + x[a, 1] + x[a, 2])):
-            return -1.0
+            return -1.0, True
         most = max(most, s)
-    return math.sqrt(most)
-
-
-@njit(cache=True)
-def same_tags(tag, ref):
-    """Whether LAMMPS still has the atoms (owned and ghost) in the order of ``ref``."""
-    if tag.shape[0] != ref.shape[0]:
-        return False
-    for a in range(tag.shape[0]):
-        if tag[a] != ref[a]:
-            return False
-    return True
-
-
-@njit(cache=True)
-def moved_beyond(x, xref, n, half_skin):
-    """Whether one of the first ``n`` atoms has moved more than ``half_skin`` from ``xref``."""
-    lim = half_skin * half_skin
-    for a in range(n):
-        dx = x[a, 0] - xref[a, 0]
-        dy = x[a, 1] - xref[a, 1]
-        dz = x[a, 2] - xref[a, 2]
-        if dx * dx + dy * dy + dz * dz > lim:
-            return True
-    return False
+        if not stale:
+            dx = x[a, 0] - xref[a, 0]
+            dy = x[a, 1] - xref[a, 1]
+            dz = x[a, 2] - xref[a, 2]
+            stale = tag[a] != ref_tag[a] or dx * dx + dy * dy + dz * dz > lim
+    return math.sqrt(most), stale

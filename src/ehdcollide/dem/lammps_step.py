@@ -143,10 +143,10 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
     law, ``entered[k]`` whether the pair came into range. ``replay``: the
     setup of a following run, the forces ``last`` again, nothing stepped. The
     particle of atom tag ``t`` is ``t - 1`` of ``inv_R``, ``inv_m``, ``comp``.
-    Returns the number of states taken from the slots.
+    Returns the number of states taken from the slots and the number of :data:`BAD_PAIR`.
     """
     npart = inv_R.shape[0]
-    recovered = 0
+    recovered = bad = 0
     for k in prange(ci.shape[0]):
         a, b = ci[k], cj[k]
         row = rows[k]
@@ -188,6 +188,7 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
         ib = -1 if b < 0 else tag[b] - 1
         if not (0 <= ia < npart and ib < npart):
             status[k] = BAD_PAIR
+            bad += 1
             continue
         iR, im, cp = inv_R[ia], inv_m[ia], comp[ia]
         if ib >= 0:
@@ -196,12 +197,13 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
             im, cp = im + wall_inv_m, cp + wall_comp
         if not (im > 0.0 and cp > 0.0):  # two fixed bodies (m* = inf) or two rigid ones (E* = inf)
             status[k] = BAD_PAIR
+            bad += 1
             continue
         was_out = row[0] == OUT
         force[k], status[k], _ = pair_step(row, gap[k], u, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, eta, Sc, ha, hmin,
                                            pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub)
         entered[k] = was_out and row[0] != OUT
-    return recovered
+    return recovered, bad
 
 
 @njit(cache=True, error_model="numpy")

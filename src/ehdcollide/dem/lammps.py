@@ -210,6 +210,11 @@ class LammpsCoupling:
         self._rows, self._last, self._fresh = np.zeros((0, law.nfields)), np.zeros(0), np.zeros(0, np.bool_)
         lmp.command(f"fix {fix_id}_state all property/atom d2_{fix_id} {self.columns} ghost no")
         lmp.command(f"fix {fix_id} {group} external pf/callback 1 1")
+        # the data types of what the callback reads, looked up once (each look-up is a library call)
+        self._atom_types = {k: lmp.extract_atom_datatype(k) for k in ("x", "v", "radius", "id", f"d2_{fix_id}")}
+        self._global_types = {k: lmp.extract_global_datatype(k) for k in (
+            "nghost", "dt", "sublo", "subhi", "triclinic", "procgrid", "periodicity")}
+        self._faces = None  # (triclinic, the faces LAMMPS migrates or re-images across), see _near_faces
         lmp.set_fix_external_callback(fix_id, self._callback)
 
     @staticmethod
@@ -273,14 +278,25 @@ class LammpsCoupling:
         self.counters.lists += 1
         return int(np.count_nonzero(lost))
 
-    def _near_faces(self, X, nlocal, ntot, within):
-        """The atoms near a face of this rank's sub-domain (lammps_step.near_faces)."""
-        lmp = self.lmp
-        if lmp.extract_global("triclinic"):  # (no sub-domain box: every atom)
+    def _global(self, name):
+        """``lmp.extract_global(name)``."""
+        return self.lmp.extract_global(name, self._global_types[name])
+
+    def _atom(self, name, nelem, dim=1):
+        """``lmp.numpy.extract_atom(name)``, ``nelem`` rows of ``dim``."""
+        return self.lmp.numpy.extract_atom(name, self._atom_types[name], nelem=nelem, dim=dim)
+
+    def _near_faces(self, X, nlocal, ntot, within, new_run):
+        """The atoms near a face of this rank's sub-domain (lammps_step.near_faces). The box's
+        shape and periodicity and the processor grid change only between runs: read anew
+        where ``new_run``."""
+        if new_run or self._faces is None:
+            self._faces = (bool(self._global("triclinic")), np.array(
+                [g > 1 or p for g, p in zip(self._global("procgrid"), self._global("periodicity"))]))
+        triclinic, interior = self._faces
+        if triclinic:  # (no sub-domain box: every atom)
             return np.ones(ntot, np.bool_)
-        interior = np.array([g > 1 or p for g, p in zip(lmp.extract_global("procgrid"),
-                                                         lmp.extract_global("periodicity"))])
-        lo, hi = np.array(lmp.extract_global("sublo")), np.array(lmp.extract_global("subhi"))
+        lo, hi = np.array(self._global("sublo")), np.array(self._global("subhi"))
         return near_faces(X, nlocal, ntot, lo, hi, interior, within)
 
     def _callback(self, caller, ntimestep, nlocal, tag, x, f):
@@ -313,14 +329,11 @@ class LammpsCoupling:
 
     def _step(self, ntimestep, nlocal, f):
         t0 = time.perf_counter()
-        lmp = self.lmp
-        ntot = nlocal + lmp.extract_global("nghost")
-        X = lmp.numpy.extract_atom("x", nelem=ntot, dim=3)
-        V = lmp.numpy.extract_atom("v", nelem=ntot, dim=3)
-        R = lmp.numpy.extract_atom("radius", nelem=ntot)
-        T = lmp.numpy.extract_atom("id", nelem=ntot)
-        store = lmp.numpy.extract_atom(f"d2_{self.fix_id}", nelem=nlocal, dim=self.columns)
-        dt = lmp.extract_global("dt")
+        ntot = nlocal + self._global("nghost")
+        X, V = self._atom("x", ntot, 3), self._atom("v", ntot, 3)
+        R, T = self._atom("radius", ntot), self._atom("id", ntot)
+        store = self._atom(f"d2_{self.fix_id}", nlocal, self.columns)
+        dt = self._global("dt")
         sc = self.law.cutoff
         vmax, stale = scan(X, V, T, ntot, self._tags, self._xref, 0.5 * self._skin)
         if not vmax >= 0.0:
@@ -348,7 +361,9 @@ class LammpsCoupling:
             ta, tb = int(T[ci[k]]), (-1 if cj[k] < 0 else int(T[cj[k]]))
             raise ValueError(f"the law cannot step the pair of atom ids {ta} and {tb}: an id beyond the "
                              f"law's {len(self.law.law.particles)} particles, or two fixed or two rigid bodies")
-        near = self._near_faces(X, nlocal, ntot, 4.0 * vmax * dt + reach)
+        # any call but the step after the last starts a run (its setup) or follows a reset_timestep
+        new_run = self._last_step is None or ntimestep != self._last_step + 1
+        near = self._near_faces(X, nlocal, ntot, 4.0 * vmax * dt + reach, new_run)
         stepped, full, dropped, flagged = store_back(store, self.slots, T, nlocal, ci, cj, rows, last, nrm, force,
                                                      status, near, f, float(ntimestep), replay)
         if not replay:

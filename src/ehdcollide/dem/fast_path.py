@@ -11,7 +11,7 @@ import math
 
 from numba import njit
 
-from ehdcollide.core.scaling import elasticity, inverse_stiffness, stokes
+from ehdcollide.core.scaling import elasticity
 from ehdcollide.dem.pairs import RIGID
 
 #: eq. (29) compiled with ``afn`` (``R^1.5``, ``S0^2.5`` by ``sqrt``), for the fast path and the
@@ -36,22 +36,25 @@ def cube_root(n, d, y):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def rigid_taylor(S, V, c, ssw, T, rtol):
+def rigid_taylor(S, iS, V, c, ssw, T, rtol):
     """One step ``T`` of the rigid film, eq. (7) with suction from ``ssw`` (dimensionless).
 
-    ``S' = -V``, ``V' = -c V g(S)``, ``g = 1/S - ssw/S^2``, ``c = 1/St``:
-    the Taylor series to third order, the third-order terms as the error
-    estimate (kept when within ``rtol`` of ``S`` and of ``1 + |V|``, the
-    weights of the RODAS steps). Returns ``(ok, S, V)`` at ``T``.
+    ``S' = -V``, ``V' = -c V g(S)``, ``g = 1/S - ssw/S^2``, ``c = 1/St``, ``iS = 1/S``:
+    the Taylor series to third order (:func:`taylor`). Returns ``(ok, S, V)`` at ``T``.
     """
-    iS = 1.0 / S
-    g = iS * (1.0 - ssw * iS)
-    g1 = iS * iS * (2.0 * ssw * iS - 1.0)
-    g2 = 2.0 * iS * iS * iS * (1.0 - 3.0 * ssw * iS)
+    return taylor(S, V, c, iS * (1.0 - ssw * iS), iS * iS * (2.0 * ssw * iS - 1.0),
+                  2.0 * iS * iS * iS * (1.0 - 3.0 * ssw * iS), T, rtol)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def taylor(S, V, c, g, g1, g2, T, rtol):
+    """:func:`rigid_taylor` from ``g`` and its derivatives ``g1``, ``g2`` at ``S`` (without suction:
+    ``1/S``, ``-1/S^2``, ``2/S^3``): the third-order terms as the error estimate (kept when within
+    ``rtol`` of ``S`` and of ``1 + |V|``, the weights of the RODAS steps)."""
     V1 = -c * V * g
     V2 = c * V * (c * g * g + V * g1)
     V3 = -c * V * (c * c * g * g * g + 4.0 * c * g * g1 * V + V * V * g2)
-    T2, T3 = 0.5 * T * T, T * T * T / 6.0
+    T2, T3 = 0.5 * T * T, T * T * T * (1.0 / 6.0)
     eS, eV = V2 * T3, V3 * T3  # S''' = -V''
     Se = S - V * T - V1 * T2 - eS
     Ve = V + V1 * T + V2 * T2 + eV
@@ -83,7 +86,7 @@ def _lag(rel, s, follow):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
+def fast_step(phase, S, A, v, dt, iR, im, cp, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
     """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
 
     RIGID (separating): the rigid film with its suction, by
@@ -123,38 +126,48 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
     ``exp`` only where the share decides.
     """
-    Sd, V, T = S / Sc, v / v0, dt / (Sc / v0)
+    iSc = 1.0 / Sc  # (the law's constants: out of the pair loop)
+    Sd, T = S * iSc, dt * v0 * iSc
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
         return False, S, A, v
+    # (the divisions side by side, off each other's chains: each pair's chain of dependent operations is
+    # what its step costs)
     if phase == RIGID:
         if v > 0.0:  # approaching again: back to the film (not a slow change)
             return False, S, A, v
-        pic = pcav * Sc * Sc / (eta * v0 * R)  # eq. (C2)'s Pi_cav in the pair's scales
+        iv0, c = 1.0 / v0, 6.0 * math.pi * eta * im / (v0 * iR * iR)  # 1/St (eq. 28)
+        V = v * iv0
+        pic = pcav * Sc * Sc / eta * iv0 * iR  # eq. (C2)'s Pi_cav in the pair's scales
         if floored(Sd, V, pic):
             return False, S, A, v
-        ok, Se, Ve = rigid_taylor(Sd, V, 1.0 / stokes(m, v0, eta, R), ssw / Sc, T, rtol)
+        ok, Se, Ve = rigid_taylor(Sd, Sc / S, V, c, ssw * iSc, T, rtol)
         if not (ok and Se <= 1.0 - w and Se > 0.0) or floored(Se, Ve, pic):
             return False, S, A, v
         return True, Se * Sc, 0.0, Ve * v0
     if not (v > 0.0 and S > 2.0 * ha):
         return False, S, A, v
-    c = 1.0 / stokes(m, v0, eta, R)
-    ik = inverse_stiffness(elasticity_afn(eta, v0, R, E, Sc))  # 1/k
-    iSd, iV = 1.0 / Sd, 1.0 / V
-    Vk = V * ik
-    iq = Sd / Vk  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
-    a0 = A / Sc
+    iv0, iP = 1.0 / v0, 1.0 / (iR * iR * cp)
+    c = 6.0 * math.pi * eta * im * cp * iP * iv0  # 1/St (eq. 28)
+    # k = 2 Sc^2.5/(9 pi eta v0 R*^1.5 E*^-1) (eqs. 29, 10)
+    k = 2.0 * Sc * Sc * math.sqrt(Sc) / (9.0 * math.pi * eta) * (iR * math.sqrt(iR)) * (iR * iR * iP) * iv0
+    V = v * iv0
+    r = 1.0 / (S * v)  # one division for 1/S and 1/V
+    iSd, iV = Sc * v * r, v0 * S * r
+    kS = k * Sd
+    iq = kS * iV  # 1/q, q = F0/k with F0 = V/S the rigid force (eq. 7)
+    a0 = A * iSc
     dev = a0 * math.sqrt(a0) * iq - 1.0  # k a0^1.5/F0 - 1
-    Aq = cube_root(Vk * Vk, Sd * Sd, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
-    ok, Se, Ve = rigid_taylor(Sd, V, c, 0.0, T, rtol)
+    Aq = cube_root(V * V, kS * kS, a0 * (1.0 - dev * (2.0 / 3.0 - 5.0 / 9.0 * dev)))  # q^(2/3), from a0
+    ok, Se, Ve = taylor(Sd, V, c, iSd, -(iSd * iSd), 2.0 * iSd * iSd * iSd, T, rtol)  # (rigid, no suction)
     if not (ok and Ve > 0.0 and Se * Sc > 2.0 * ha):
         return False, S, A, v
-    iSe, iVe = 1.0 / Se, 1.0 / Ve
+    r = 1.0 / (Se * Ve)
+    iSe, iVe = Ve * r, Se * r
     dq = Ve * Sd * iV * iSe - 1.0  # the relative change of q over the rigid step
     # the manifold's F = F0 (1 - x), x = e1 - e2, e1 = ck a (5 - 2u)/3, e2 = (ck a)^2 (145 - 128 u + 16 u^2)/27
     # (a = q^(2/3)/S, u = 1/(St V)), and b, the size of the second-order term, at the start and the end
     x0, b0 = _manifold_correction(ck * Aq * iSd, c * iV)
-    xe, be = _manifold_correction(ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)) * iSe, c * iVe)  # a to dq^3
+    xe, be = _manifold_correction(ck * Aq * (1.0 + dq * (2.0 / 3.0 - dq * (1.0 / 9.0))) * iSe, c * iVe)  # a to dq^3
     f0, fe = V * iSd * x0, Ve * iSe * xe  # F0 x, the correction's force, at the ends
     iF = max(Sd * iV, Se * iVe)  # 1/F0 at its smallest along the step (either end)
     xm = max(abs(x0), abs(xe))
@@ -176,7 +189,7 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
     Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
     Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
-    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
-    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
-    Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
+    Vx, kS = Ve * (1.0 - xe), k * Se  # q (1 - x) = Vx/kS at the end: the deformation on the manifold
+    dq = Vx * (Sd * iV * iSe) - 1.0  # the relative change of q (1 - x) against q
+    Ae = cube_root(Vx * Vx, kS * kS, Aq * (1.0 + dq * (2.0 / 3.0 - dq * (1.0 / 9.0))))
     return True, Se * Sc, Sc * Ae, Ve * v0

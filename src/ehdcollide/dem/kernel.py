@@ -175,14 +175,14 @@ def _follow_deformation(h, A, v_end, v, corr, dt, hsub, Sc, ck, v0, rtol, k, St,
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def _keep_film(row, phase, gap, S0, S, A, V, v, dt, m, v0, ssw, hsub, onset):
+def _keep_film(row, phase, gap, S0, S, A, V, v, dt, im, v0, ssw, hsub, onset):
     """Write the row of a film pair stepped by :func:`fast_step`; ``(force, status, 1)``."""
     if phase == LAT:
         ssw = V  # the film's approach speed at the end of the step (for follow)
     row[0], row[1], row[2], row[3] = phase, S + A, A, v0
     row[4], row[5], row[6] = ssw, hsub, onset
     row[7] = gap + (S - S0)
-    return m * (v - V) / dt, (FILM_APPROACH if phase == LAT else SUCTION), 1
+    return (v - V) / (im * dt), (FILM_APPROACH if phase == LAT else SUCTION), 1
 
 
 @njit(cache=True, error_model="numpy")
@@ -192,10 +192,10 @@ def _separation(phase, h, A, ha):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
+def pair_step(row, gap, v, dt, iR, im, cp, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
               max_sub):
     """One pair over one DEM step (SI); updates its state ``row`` (:mod:`ehdcollide.dem.pairs`) in place.
-    Returns ``(force, status, sub-steps)``.
+    Returns ``(force, status, sub-steps)``. ``iR, im, cp``: the pair's ``1/R*``, ``1/m*``, ``1/E*`` (eq. 11).
 
     ``pcav`` (Pa, ``-inf``: none): the cavitation pressure, made dimensionless with the pair's own
     scales, ``Pi_cav = p_cav S_c^2/(eta v0 R*)`` (the ``S0 = S_c`` of the law's start).
@@ -210,11 +210,12 @@ def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, ri
     if phase == LAT or phase == RIGID:  # the fast path
         A, v0 = row[2], row[3]
         S = row[1] - A + (gap - row[7] if follow else 0.0)
-        ok, Se, Ae, Ve = fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
+        ok, Se, Ae, Ve = fast_step(phase, S, A, v, dt, iR, im, cp, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
                                     rigid_tol, follow)
         if ok:
-            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])
-    return _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub)
+            return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, im, v0, row[4], row[5], row[6])
+    return _full_step(row, gap, v, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp,
+                      follow, max_sub)
 
 
 @njit(cache=True, error_model="numpy")
@@ -363,7 +364,7 @@ def step_pairs(data, i, j, gap, v, dt, inv_R, inv_m, comp, wall_inv_m, wall_comp
         else:
             im, cp = im + wall_inv_m, cp + wall_comp
         force[p], status[p], subs[p] = pair_step(
-            data[p], gap[p], v[p], dt, 1.0 / iR, 1.0 / im, 1.0 / cp,
+            data[p], gap[p], v[p], dt, iR, im, cp,
             eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub)
 
 

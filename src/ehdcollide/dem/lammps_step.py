@@ -198,8 +198,8 @@ def advance(x, v, radius, tag, store, nslots, nlocal, ci, cj, wall_z, reach, dt,
             status[k] = BAD_PAIR
             continue
         was_out = row[0] == OUT
-        force[k], status[k], _ = pair_step(row, gap[k], u, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, eta, Sc, ha, hmin,
-                                           pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub)
+        force[k], status[k], _ = pair_step(row, gap[k], u, dt, iR, im, cp, eta, Sc, ha, hmin, pcav,
+                                           ck, w, rtol, rigid_tol, cdamp, follow, max_sub)
         entered[k] = was_out and row[0] != OUT
     return recovered
 

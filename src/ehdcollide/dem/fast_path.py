@@ -1,7 +1,7 @@
 """The fast path of the wet law's pair step (:mod:`ehdcollide.dem.kernel`): a film pair that changes
 slowly over the DEM step, in one closed-form step with error bounds (docs/contact.md, the fast path).
 
-:func:`fast_step` is inlined into :func:`ehdcollide.dem.kernel.pair_step`; :func:`rigid_taylor` is
+:func:`fast_step` is inlined into :func:`ehdcollide.dem.kernel.pair_step`; :func:`rigid_taylor` (:func:`taylor`) is
 the rigid film (eq. 7) to third order, :func:`cube_root` the 2/3 powers without ``pow``.
 """
 
@@ -124,7 +124,11 @@ def fast_step(phase, S, A, v, dt, iR, im, cp, eta, Sc, ha, ck, w, v0, ssw, pcav,
     :func:`pair_step`; no ``pow``: the 2/3 powers by :func:`cube_root` from the
     deformation the pair carries (to second order in ``rel``, resp. in the
     change of ``q`` over the step), ``R^1.5`` and ``S0^2.5`` by ``sqrt``; the
-    ``exp`` only where the share decides.
+    ``exp`` only where the share decides. A pair's step costs its chain of
+    dependent operations: the reduced ``1/R*``, ``1/m*``, ``1/E*`` (``iR, im,
+    cp``, eq. 11) come in as they are, the divisions that remain side by side
+    (``1/v0``, ``1/(S v)``, ...), none by a constant, the law's constants
+    (``1/Sc``, ``Sc^2.5``) left to the compiler to take out of the pair loop.
     """
     iSc = 1.0 / Sc  # (the law's constants: out of the pair loop)
     Sd, T = S * iSc, dt * v0 * iSc

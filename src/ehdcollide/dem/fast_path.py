@@ -11,12 +11,7 @@ import math
 
 from numba import njit
 
-from ehdcollide.core.scaling import elasticity
 from ehdcollide.dem.pairs import RIGID
-
-#: eq. (29) compiled with ``afn`` (``R^1.5``, ``S0^2.5`` by ``sqrt``), for the fast path and the
-#: pair's numbers of the RODAS path.
-elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

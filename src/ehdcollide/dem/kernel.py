@@ -21,10 +21,10 @@ import math
 from numba import njit, prange
 
 from ehdcollide.core import outcome
-from ehdcollide.core.scaling import RELAXED, initial_deformation, stiffness, stokes
+from ehdcollide.core.scaling import RELAXED, elasticity, initial_deformation, stiffness, stokes
 from ehdcollide.dem import solid
 from ehdcollide.dem.batch import END_TOL
-from ehdcollide.dem.fast_path import elasticity_afn, fast_step
+from ehdcollide.dem.fast_path import fast_step
 from ehdcollide.dem.pairs import LAT, OUT, RIGID, SOLID
 from ehdcollide.solvers import rodas, systems
 
@@ -127,6 +127,10 @@ def _integrate(phase, X0, X1, X2, T, hsub, k, ck, St, ssw, w, pic, Aref, ya, rto
         if event or last:
             return (T if last and not event else t), event, hsub, n, X0, X1, X2
     return t, -1, hsub, n, X0, X1, X2
+
+
+#: eq. (29) compiled with ``afn`` (``R^1.5``, ``S0^2.5`` by ``sqrt``), for :func:`_numbers`.
+elasticity_afn = njit(cache=True, error_model="numpy", fastmath={"afn"})(elasticity)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

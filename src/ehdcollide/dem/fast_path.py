@@ -129,8 +129,6 @@ def fast_step(phase, S, A, v, dt, iR, im, cp, eta, Sc, ha, ck, w, v0, ssw, pcav,
     Sd, T = S * iSc, dt * v0 * iSc
     if not (tol > 0.0 and Sd <= 1.0 - w and S > 0.0):
         return False, S, A, v
-    # (the divisions side by side, off each other's chains: each pair's chain of dependent operations is
-    # what its step costs)
     if phase == RIGID:
         if v > 0.0:  # approaching again: back to the film (not a slow change)
             return False, S, A, v

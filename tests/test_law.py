@@ -320,12 +320,13 @@ def test_fast_path_forces_within_its_tolerance():
     # The pairs of the test above with the fast path on (the default rigid_tol
     # 1e-3), each step against the tight-tolerance LAT integration from the
     # same state: a film pair stepped as a rigid film keeps its force within
-    # rigid_tol (measured: largest 8.7e-4, median 1.2e-4; 361 pair-steps), a pair
+    # rigid_tol (measured: largest 8.7e-4, median 1.9e-5; 2,432 pair-steps), a pair
     # in suction within 1e-4 (the rigid film to rtol; measured 1.6e-5: the force
     # is a small difference of speeds), and the pairs take fewer sub-steps
-    # (measured 5.23 against 5.6). These kicked pairs are off their manifold:
-    # the deviation's bound decides (at commit b163944, whose bound for it was
-    # an estimate, 700 pair-steps, 4.7 sub-steps).
+    # (measured 1.96 against 5.6). These kicked pairs are off their manifold:
+    # the deviation decides (with its fitted bound alone, commit cbc8e41: 361
+    # pair-steps, median 1.2e-4, 5.23 sub-steps; at b163944, whose bound was an
+    # estimate, 700 pair-steps, 4.7 sub-steps).
     rng = np.random.default_rng(2)
     n = 200
     dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
@@ -348,8 +349,38 @@ def test_fast_path_forces_within_its_tolerance():
         subs.append(n_sub.mean())
         v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
         gap = gap - v * dt
-    assert min(fast.values()) > 100
-    assert np.mean(subs[5:]) < 5.4
+    assert min(fast.values()) > 100 and fast[L.FILM_APPROACH] > 2000
+    assert np.mean(subs[5:]) < 2.5
+
+
+def test_fast_path_deviation_bound_holds_at_smaller_tolerances():
+    # The kicked pairs of the test above, stepped with the default rigid_tol; from each step's state
+    # the fast path at smaller tolerances against the tight LAT integration: the pairs it takes in one
+    # step stay within that tolerance, so its bound is one. Most are taken by the deviation in the
+    # step with its derived bound (fast_path._deviation; the fitted bound alone took 107, 36 and 11
+    # pair-steps). Measured: 2,061, 1,602, 1,016 pair-steps, largest 0.41, 0.59, 0.40 of the tolerance.
+    rng = np.random.default_rng(2)
+    n, tols = 200, (3e-4, 1e-4, 3e-5)
+    dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
+    laws = [glass_law(follow_gap=True), glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)]
+    laws += [glass_law(follow_gap=True, rigid_tol=t) for t in tols]
+    state = laws[0].new_state(n)
+    i, j = np.zeros(n, dtype=np.int64), np.ones(n, dtype=np.int64)
+    _, m, _ = scalars(laws[0], 0, 1)
+    gap, v = rng.uniform(0.1, 0.8, n) * 20e-6, rng.normal(0.0, 0.01, n)
+    taken = dict.fromkeys(tols, 0)
+    for _ in range(30):
+        rows = state.data.copy()
+        F_ref = laws[1].step(i, j, gap, v, dt, PairState.from_rows(rows.copy()))[0]
+        for tol, law in zip(tols, laws[2:]):
+            F, s, n_sub = law.step(i, j, gap, v, dt, PairState.from_rows(rows.copy()), substeps=True)
+            one = (n_sub == 1) & (s == L.FILM_APPROACH) & (rows[:, 0] == 1)
+            taken[tol] += int(one.sum())
+            assert np.all(np.abs(F - F_ref)[one] <= tol * np.abs(F_ref)[one]), tol
+        F = laws[0].step(i, j, gap, v, dt, state)[0]
+        v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
+        gap = gap - v * dt
+    assert taken[3e-4] > 1500 and taken[1e-4] > 1000 and taken[3e-5] > 500
 
 
 def test_cube_root_of_the_fast_path_matches_cbrt():

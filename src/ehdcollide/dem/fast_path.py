@@ -77,13 +77,57 @@ def _manifold_correction(ca, u):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def _lag(rel, s, follow):
-    """The bound of a deviation ``rel`` from the manifold on the mean force, its share ``s`` counted twice
-    (with ``follow`` times ``min(1, 2 s)``; :func:`fast_step`)."""
+    """The cheap bound of a deviation ``rel`` from the manifold on the mean force, its share ``s`` counted
+    twice (with ``follow`` times ``min(1, 2 s)``; fitted, :func:`fast_step`)."""
     return 2.0 * abs(rel) * s * (min(1.0, 2.0 * s) if follow else 1.0)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow):
+def _relaxation(lamT):
+    """``(exp(-lamT), s, (1 - s)/lamT)`` of a relaxation ``exp(-lam t)`` over the step: ``s = (1 - exp(-lamT))/lamT``
+    its mean, ``(1 - s)/lamT`` the mean of its integral (without ``exp`` beyond ``lamT = 37``,
+    ``exp(-lamT) < 1e-16``; to ``lamT^2`` below ``lamT = 1e-3``)."""
+    if lamT < 1e-3:
+        return 1.0 - lamT, 1.0 - 0.5 * lamT, 0.5 - lamT * (1.0 / 6.0)
+    e = math.exp(-lamT) if lamT <= 37.0 else 0.0
+    s = (1.0 - e) / lamT
+    return e, s, (1.0 - s) / lamT
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _deviation(rel, dev, lamT, T, S, V, a0, Aq, x0, c, ck, shift, vold, follow, Se, Ve, dq):
+    """The deviation ``rel`` from the manifold in the step (:func:`fast_step`, dimensionless; docs/contact.md):
+    ``(bound, share, share of its integral, deviation at the end)``.
+
+    With ``follow`` (``kernel._follow_deformation``) the shift moves the rate ``A'`` at fixed ``A`` by
+    ``dV - F_A dh`` (``F_A = k a0^1.5``, ``A' = (V - F_A h)/ck`` to lowest order, ``vold`` the film's speed
+    at the end of the last step); the deformation follows ``1 - sf`` of the Newton step to it, ``sf`` the
+    mean relaxation at the rate of its own deformation, ``(F_A/ck) (1.5 h/A + 1)``. What is left, ``r1``,
+    relaxes at ``lam`` (``lamT``): its share of the mean force is ``r1 s``. The bound: ``lam``'s first-order
+    error, ``ck a (10 + 2u)/9 + |x0|``, and its change over the step (``s`` changes by at most ``s`` per
+    ``ln lam``, ``sf`` by ``sf``; on the share and on the followed part), ``F0``'s change ``dq``, the
+    relaxation's ``(1 + r)^(1/3)`` (``|r1|/3``), and the impulse's shift of ``(S, V)``.
+    """
+    eT, s, sw = _relaxation(lamT)
+    r1, fol = rel, 0.0  # the deviation after the follow; the relative change of A it follows
+    if follow:
+        FA = V * (1.0 + dev) / S
+        h = S + a0
+        _, sf, _ = _relaxation(T * FA * (1.5 * h / a0 + 1.0) / ck)
+        dA = (V - vold - FA * shift) / (FA * (1.5 * h + a0))  # the Newton step, relative to A
+        fol = (1.0 - sf) * dA
+        r1 = (1.0 + rel) * (1.0 + fol) * math.sqrt(1.0 + fol) - 1.0
+        fol = abs(dA)  # what an error of the rates, or of sf's rate, changes of it
+    ds = abs(r1) * s
+    elam = ck * Aq / S * (10.0 + 2.0 * c / V) * (1.0 / 9.0) + abs(x0) + abs(Ve / V - 1.0) * (1.0 / 3.0) \
+        + abs(Se / S - 1.0) * (2.0 / 3.0)
+    lag = (ds + 1.5 * (1.0 + rel) * fol * s) * elam \
+        + ds * (abs(dq) + abs(r1) * (1.0 / 3.0) + c * T / Se * (0.5 + V * T / Se * (1.0 / 6.0)))
+    return lag, r1 * s, r1 * sw, r1 * eT
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rtol, tol, follow, shift):
     """The fast path: a film pair that changes slowly over the DEM step, in one step (SI).
 
     RIGID (separating): the rigid film with its suction, by
@@ -108,11 +152,15 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     (a monotone integrand) and the shift's ``x c T/S (1/2 + V T/(6 S))``
     (conservative: that part is in the step). A deformation ``A`` off the
     manifold, ``rel = k a0^1.5/F - 1``, relaxes at ``lam = 1.5 V/(ck alpha)``:
-    its share of the mean force is ``rel s``, ``s = (1 - exp(-lam T))/(lam T)``,
-    counted twice, and with ``follow`` times ``min(1, 2 s)`` (the share that
-    ``kernel._follow_deformation`` leaves of it; measured on the kicked pairs of
-    tests/test_law.py: the force errors within 0.82 of this term, up to 3.1
-    times the share model ``rel s^2`` itself). The step is taken when these
+    first the cheap bound of its share of the mean force, ``rel s``,
+    ``s = (1 - exp(-lam T))/(lam T)``, counted twice, and with ``follow``
+    times ``min(1, 2 s)`` (fitted on the kicked pairs of tests/test_law.py:
+    the force errors within 0.82 of it); where that declines, the deviation
+    is taken into the step (:func:`_deviation`: what ``follow`` leaves of it,
+    its impulse and shift of ``S``, the deviation left at the end in the
+    deformation) and its derived bound on what is left decides (``shift``:
+    the DEM's shift of the gap, m, ``ssw`` the film's speed at the end of the
+    last step). The step is taken when these
     together are below ``tol``. Both phases only inside the range less its
     onset ramp, a LAT film above twice the roughness and still approaching at
     the end. Returns ``(ok, S, alpha, V)`` at the end of the step.
@@ -164,19 +212,29 @@ def fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, ssw, pcav, rt
     if not est <= tol:
         return False, S, A, v
     z = Aq * iq
-    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2
+    lamT = (1.5 / ck) * V * T * z * z  # 1.5 V T/(ck Aq), 1/Aq = (Aq/q)^2: the deviation's relaxation
     rel = (dev + x0) / (1.0 - x0)  # the force's deviation from the manifold's, k a0^1.5/F - 1
     # its share of the mean force, |rel| s, s = (1 - exp(-lamT))/lamT, counted twice, and with follow times
-    # min(1, 2 s), the share _follow_deformation leaves of it (measured: within 0.82 of the force error)
+    # min(1, 2 s), the share _follow_deformation leaves of it (fitted: within 0.82 of the force error); cheap
     lag = _lag(rel, 1.0 / max(lamT, 1.0), follow)  # s <= 1/max(lamT, 1), within 2 % of s for lamT > 4
     if lag > tol - est and lamT < 4.0:  # the exp only where it can decide
         lag = _lag(rel, -math.expm1(-lamT) / lamT, follow)
-    if not lag <= tol - est:
-        return False, S, A, v
+    dm = dw = re = 0.0
+    if not lag <= tol - est:  # declined by it: the deviation in the step (_deviation), with its derived bound
+        lag, dm, dw, re = _deviation(rel, dev, lamT, T, Sd, V, a0, Aq, x0, c, ck, shift / Sc, ssw / v0, follow,
+                                     Se, Ve, dq)
+        if not lag <= tol - est:
+            return False, S, A, v
+        Fm = V * iSd * (1.0 - x0)  # the manifold's force at the start
+        Ve -= c * T * Fm * dm  # the deviation's impulse, and its shift of S (its force decays as exp(-lam t))
+        Se += c * T * T * Fm * dw
+        if not Ve > 0.0:
+            return False, S, A, v
     iS2 = iSd * iSe  # the correction's impulse (trapezoid), less what its shift of (S, V) adds to F0, and
     Ve += c * T * 0.5 * (f0 + fe) * (1.0 - c * T * (0.5 * iS2 * Sd + V * T * iS2 * (1.0 / 6.0)))  # that shift of S
     Se -= c * T * T * (f0 * (1.0 / 3.0) + fe * (1.0 / 6.0))
-    Vek = Ve * ik * (1.0 - xe)  # q (1 - x) at the end: the deformation on the manifold
-    dq = Ve * (1.0 - xe) * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
+    re += 1.0  # q (1 - x) (1 + r) at the end: the deformation on the manifold, off it by the deviation left
+    Vek = Ve * ik * (1.0 - xe) * re
+    dq = Ve * (1.0 - xe) * re * Sd * iV * iSe - 1.0  # Vek/Vk Sd/Se - 1
     Ae = cube_root(Vek * Vek, Se * Se, Aq * (1.0 + dq * (2.0 / 3.0 - dq / 9.0)))
     return True, Se * Sc, Sc * Ae, Ve * v0

@@ -209,9 +209,10 @@ def pair_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, ri
         return 0.0, OUT_OF_RANGE, 0
     if phase == LAT or phase == RIGID:  # the fast path
         A, v0 = row[2], row[3]
-        S = row[1] - A + (gap - row[7] if follow else 0.0)
+        shift = gap - row[7] if follow else 0.0
+        S = row[1] - A + shift
         ok, Se, Ae, Ve = fast_step(phase, S, A, v, dt, R, m, E, eta, Sc, ha, ck, w, v0, row[4], pcav, rtol,
-                                    rigid_tol, follow)
+                                    rigid_tol, follow, shift)
         if ok:
             return _keep_film(row, phase, gap, S, Se, Ae, Ve, v, dt, m, v0, row[4], row[5], row[6])
     return _full_step(row, gap, v, dt, R, m, E, eta, Sc, ha, hmin, pcav, ck, w, rtol, cdamp, follow, max_sub)

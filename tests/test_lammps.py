@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 try:
-    from ehdcollide.dem.lammps import load_mpi
+    from ehdcollide.dem.lammps import LammpsCoupling, load_mpi
 
     load_mpi()
     import lammps  # noqa: F401
@@ -52,6 +52,22 @@ def test_two_body_restitution_matches_collide(wall, fluid, velocity):
     assert out["flagged"] == 0
     assert out["restitution_collide"] > 0.05  # a real rebound, so that 1e-3 is a test
     assert out["restitution_lammps"] == pytest.approx(out["restitution_collide"], abs=1e-3)
+
+
+def test_a_reset_timestep_between_runs_changes_nothing(monkeypatch):
+    # the setup of each run (after the reset too) applies the last forces without stepping the law
+    plain = two_spheres.run(velocity=0.5, fluid="silicone-oil-10cSt")
+    run = LammpsCoupling.run
+
+    def run_after_reset(self, steps):
+        self.lmp.command("reset_timestep 0")
+        run(self, steps)
+
+    monkeypatch.setattr(LammpsCoupling, "run", run_after_reset)
+    reset = two_spheres.run(velocity=0.5, fluid="silicone-oil-10cSt")
+    assert reset["steps"] == plain["steps"] > 100  # several runs, each after a reset
+    assert reset["restitution_lammps"] == plain["restitution_lammps"]
+    assert plain["restitution_lammps"] == pytest.approx(plain["restitution_collide"], abs=1e-3)
 
 
 def _mpiexec(ranks, *args):

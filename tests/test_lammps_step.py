@@ -140,3 +140,11 @@ def test_scan_finds_the_largest_speed_and_a_stale_list():
     assert scan(moved, v, tag, 3, tag.copy(), x, 0.05) == (5.0, True)  # moved by more than half the skin
     v[1, 0] = math.nan
     assert scan(x, v, tag, 3, tag.copy(), x.copy(), 0.1)[0] == -1.0
+
+
+def test_restamp_keeps_the_last_steps_slots_and_retires_older_ones():
+    store = np.zeros((4, 6))
+    store[:, 1] = [800.0, 312.0, 800.0, 5.0]
+    lammps_step.restamp(store, 3, 800, 0)  # (atom 3 is not owned: left alone)
+    assert store[:, 1].tolist() == [0.0, lammps_step.NO_STAMP, 0.0, 5.0]
+    assert lammps_step.NO_STAMP != -1.0  # (the stamp the first call looks up)

@@ -32,9 +32,10 @@ the drift, with positions at ``t_{n+1}`` and velocities at ``t_{n+1/2}``
 ``t_{n+1/2}`` to ``t_{n+3/2}``, which is the interval the law integrates
 (its step starts from the velocity it is given and returns the mean force):
 the gap passed to the law is therefore taken back to ``t_{n+1/2}``,
-``gap + v dt/2``. A second call at the same timestep (the setup of a
-following ``run``) does not advance the law: it applies the forces of the
-last step again.
+``gap + v dt/2``. A call that is not the step after the last one (the setup
+of a ``run``: a following one, one after a ``reset_timestep``, or the first)
+does not advance the law, as no time passes there: it applies the forces of
+the last step again (none at the first call).
 """
 
 from __future__ import annotations
@@ -52,7 +53,7 @@ import numpy as np
 
 from ehdcollide.dem.kernel import NONFINITE, SUBSTEP_LIMIT
 from ehdcollide.dem.lammps_pairs import find_pairs, scan
-from ehdcollide.dem.lammps_step import BAD_PAIR, advance, near_faces, pair_keys, slot_columns, store_back
+from ehdcollide.dem.lammps_step import BAD_PAIR, advance, near_faces, pair_keys, restamp, slot_columns, store_back
 from ehdcollide.dem.pairs import OUT, PairState
 
 #: The MPI library the lammps wheel is linked against (MPICH ABI).
@@ -344,12 +345,18 @@ class LammpsCoupling:
         reach = sc + min(2.0 * vmax * dt + 0.05 * sc, 0.5 * sc)
         wall_z = 0.0 if self.wall_z is None else self.wall_z
         c = self.counters
-        replay = ntimestep == self._last_step  # setup of a following run: the last forces again
+        # a run's setup: any call but the step after the last (a following run, or one after a
+        # reset_timestep, or the first call); no time passes there, so the law is not stepped: the last
+        # forces again (none at the first call)
+        last_step = self._last_step
+        replay = last_step is None or ntimestep != last_step + 1
+        if replay and last_step is not None and ntimestep != last_step:  # after a reset_timestep
+            restamp(store, nlocal, last_step, ntimestep)
         if stale or not self.counters.lists:
             c.dropped += self._rebuild(X, R, T, nlocal, ntot, wall_z)
         ci, cj, rows, last = self._ci, self._cj, self._rows, self._last
         nrm, gap, vn, force, status, entered = self._out
-        previous = -1.0 if self._last_step is None else float(self._last_step)
+        previous = -1.0 if last_step is None else float(ntimestep if replay else last_step)
         t1 = time.perf_counter()
         recovered, bad = self._advance(X, V, R, T, store, self.slots, nlocal, ci, cj, wall_z, reach, dt, replay,
                                      previous, *self._law_args, rows, last, self._fresh, gap, vn, nrm, force,
@@ -361,9 +368,7 @@ class LammpsCoupling:
             ta, tb = int(T[ci[k]]), (-1 if cj[k] < 0 else int(T[cj[k]]))
             raise ValueError(f"the law cannot step the pair of atom ids {ta} and {tb}: an id beyond the "
                              f"law's {len(self.law.law.particles)} particles, or two fixed or two rigid bodies")
-        # any call but the step after the last starts a run (its setup) or follows a reset_timestep
-        new_run = self._last_step is None or ntimestep != self._last_step + 1
-        near = self._near_faces(X, nlocal, ntot, 4.0 * vmax * dt + reach, new_run)
+        near = self._near_faces(X, nlocal, ntot, 4.0 * vmax * dt + reach, replay)
         stepped, full, dropped, flagged = store_back(store, self.slots, T, nlocal, ci, cj, rows, last, nrm, force,
                                                      status, near, f, float(ntimestep), replay)
         if not replay:
@@ -382,7 +387,7 @@ class LammpsCoupling:
                 tj = np.where(pj >= 0, T[np.maximum(pj, 0)], -1).astype(np.int64)
                 self.observer(Pairs(ti, tj, gap[sel], vn[sel], force[sel], status[sel], entered[sel],
                                     (pj < nlocal) | (ti < tj)))
-            self._last_step = ntimestep
+        self._last_step = ntimestep
         c.seconds += time.perf_counter() - t0
 
     def summary(self) -> dict:

@@ -48,6 +48,17 @@ WALL_TAG = -1
 BEYOND, DROPPED, BAD_PAIR = -1, -3, -2
 
 
+#: The stamp of a slot that no lookup matches (the first call looks up ``-1``).
+NO_STAMP = -2.0
+
+
+def restamp(store, nlocal, old, new):
+    """After a ``reset_timestep`` (timestep ``old`` -> ``new``): the slots written at the last step stamped
+    ``new``, the older ones never to match (their stamps could come round again)."""
+    stamps = store[:nlocal, 1]
+    stamps[:] = np.where(stamps == float(old), float(new), NO_STAMP)
+
+
 def slot_columns(nslots, nf):
     """Columns of the per-atom slot array."""
     return 2 + nslots * (nf + 2)

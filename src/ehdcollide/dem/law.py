@@ -137,7 +137,9 @@ class WetContact:
         against its gap is stepped as a rigid film (eq. 7) in one step when
         the estimated relative error of its force is below ``rigid_tol``
         (default :data:`RIGID_TOL`); ``0``: every film step is the LAT
-        integration.
+        integration. Measured within 0.5 of the default; below it the force
+        error falls to about 1e-4, not always to ``rigid_tol`` (docs/contact.md,
+        the fast path).
     cavitation_pressure : float or None
         ``p_cav`` (Pa, gauge, ``<= 0``): the film pressure of the suction
         (``RIGID``, separating) is floored there, the Swift-Stieber floor of

@@ -45,11 +45,6 @@ def stiffness(eps):
     return 8.0 / (9.0 * math.pi**2 * eps)
 
 
-def inverse_stiffness(eps):
-    """``1/k = 9 pi^2 eps / 8`` (eq. 10), without a division."""
-    return 9.0 * math.pi**2 / 8.0 * eps
-
-
 def initial_deformation(eps):
     """``alpha0 = k^(-2/3)``: ``F_e(alpha0) = 1``, the rigid force at ``S0`` (eq. 7)."""
     return stiffness(eps) ** (-2.0 / 3.0)

@@ -59,7 +59,6 @@ register_jitable(scaling.stiffness)
 register_jitable(scaling.initial_deformation)
 register_jitable(scaling.stokes)
 register_jitable(scaling.elasticity)
-register_jitable(scaling.inverse_stiffness)
 # The cavitation floor of the rigid film (eqs. C2, C3), likewise.
 register_jitable(cavitation.shape)
 register_jitable(cavitation.cavity_film_of)

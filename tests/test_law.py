@@ -290,27 +290,36 @@ def test_follow_gap_two_body_restitution_as_without(j):
     assert -0.035 < e[1] - e[0] < 0.0
 
 
+def _kicked_film_pairs(law, n=200, steps=30):
+    """200 pairs at rest in the film, each DEM step pushed by their neighbours (random velocity
+    kicks), stepped by ``law``: per step ``(i, j, gap, v, dt, rows before the step, F, stage,
+    sub-steps)``."""
+    rng = np.random.default_rng(2)
+    dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
+    state = law.new_state(n)
+    i, j = np.zeros(n, dtype=np.int64), np.ones(n, dtype=np.int64)
+    _, m, _ = scalars(law, 0, 1)
+    gap, v = rng.uniform(0.1, 0.8, n) * 20e-6, rng.normal(0.0, 0.01, n)
+    for _ in range(steps):
+        rows = state.data.copy()
+        F, s, n_sub = law.step(i, j, gap, v, dt, state, substeps=True)
+        yield i, j, gap, v, dt, rows, F, s, n_sub
+        v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
+        gap = gap - v * dt
+
+
 def test_follow_gap_kicked_film_pairs_take_few_substeps():
     # Pairs at rest in the film, each DEM step pushed by their neighbours
     # (random velocity kicks): the deformation follows the shifts (on its slow
     # manifold) rather than relaxing over sub-steps; the mean force stays that
     # of a tight tolerance. The RODAS path only (rigid_tol=0: no fast path).
-    rng = np.random.default_rng(2)
-    n = 200
-    dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
-    laws = [glass_law(follow_gap=True, rigid_tol=0.0), glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)]
-    states = [law.new_state(n) for law in laws]
-    i, j = np.zeros(n, dtype=np.int64), np.ones(n, dtype=np.int64)
-    _, m, _ = scalars(laws[0], 0, 1)
-    gap, v = rng.uniform(0.1, 0.8, n) * 20e-6, rng.normal(0.0, 0.01, n)
+    ref = glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)
+    ref_state = ref.new_state(200)  # (its own states, along the same gaps and speeds)
     subs = []
-    for _ in range(30):
-        (F, _, n_sub), (F_ref, _) = (laws[0].step(i, j, gap, v, dt, states[0], substeps=True),
-                                    laws[1].step(i, j, gap, v, dt, states[1]))
+    for i, j, gap, v, dt, _, F, _, n_sub in _kicked_film_pairs(glass_law(follow_gap=True, rigid_tol=0.0)):
+        F_ref = ref.step(i, j, gap, v, dt, ref_state)[0]
         assert np.abs(F - F_ref).max() <= 1e-4 * np.abs(F_ref).max()
         subs.append(n_sub.mean())
-        v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
-        gap = gap - v * dt
     # measured: 5.6 sub-steps per pair-step (5.5 at commit 6d46dd3, 7.8 at 48f998a);
     # force difference 1.2e-5 (1.2e-5, 1.3e-5)
     assert np.mean(subs[5:]) < 6.5
@@ -327,28 +336,16 @@ def test_fast_path_forces_within_its_tolerance():
     # the deviation decides (with its fitted bound alone, commit cbc8e41: 361
     # pair-steps, median 1.2e-4, 5.23 sub-steps; at b163944, whose bound was an
     # estimate, 700 pair-steps, 4.7 sub-steps).
-    rng = np.random.default_rng(2)
-    n = 200
-    dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
-    laws = [glass_law(follow_gap=True), glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)]
-    assert laws[0].rigid_tol == L.RIGID_TOL == 1e-3
-    states = [law.new_state(n) for law in laws]
-    i, j = np.zeros(n, dtype=np.int64), np.ones(n, dtype=np.int64)
-    _, m, _ = scalars(laws[0], 0, 1)
-    gap, v = rng.uniform(0.1, 0.8, n) * 20e-6, rng.normal(0.0, 0.01, n)
+    law, ref = glass_law(follow_gap=True), glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)
+    assert law.rigid_tol == L.RIGID_TOL == 1e-3
     subs, fast = [], {L.FILM_APPROACH: 0, L.SUCTION: 0}
-    for _ in range(30):
-        phase = states[0].data[:, 0].copy()
-        states[1].data[:] = states[0].data
-        (F, s, n_sub), (F_ref, _) = (laws[0].step(i, j, gap, v, dt, states[0], substeps=True),
-                                     laws[1].step(i, j, gap, v, dt, states[1]))
+    for i, j, gap, v, dt, rows, F, s, n_sub in _kicked_film_pairs(law):
+        F_ref = ref.step(i, j, gap, v, dt, PairState.from_rows(rows.copy()))[0]
         for stage, start, tol in ((L.FILM_APPROACH, 1, L.RIGID_TOL), (L.SUCTION, 2, 1e-4)):
-            one = (n_sub == 1) & (s == stage) & (phase == start)
+            one = (n_sub == 1) & (s == stage) & (rows[:, 0] == start)
             fast[stage] += int(one.sum())
             assert np.all(np.abs(F - F_ref)[one] <= tol * np.abs(F_ref)[one])
         subs.append(n_sub.mean())
-        v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
-        gap = gap - v * dt
     assert min(fast.values()) > 100 and fast[L.FILM_APPROACH] > 2000
     assert np.mean(subs[5:]) < 2.5
 
@@ -359,27 +356,17 @@ def test_fast_path_deviation_bound_holds_at_smaller_tolerances():
     # step stay within that tolerance, so its bound is one. Most are taken by the deviation in the
     # step with its derived bound (fast_path._deviation; the fitted bound alone took 107, 36 and 11
     # pair-steps). Measured: 2,061, 1,602, 1,016 pair-steps, largest 0.41, 0.59, 0.40 of the tolerance.
-    rng = np.random.default_rng(2)
-    n, tols = 200, (3e-4, 1e-4, 3e-5)
-    dt = hertz_time(glass_law(), 0, 1, 0.05) / 20
-    laws = [glass_law(follow_gap=True), glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)]
-    laws += [glass_law(follow_gap=True, rigid_tol=t) for t in tols]
-    state = laws[0].new_state(n)
-    i, j = np.zeros(n, dtype=np.int64), np.ones(n, dtype=np.int64)
-    _, m, _ = scalars(laws[0], 0, 1)
-    gap, v = rng.uniform(0.1, 0.8, n) * 20e-6, rng.normal(0.0, 0.01, n)
+    tols = (3e-4, 1e-4, 3e-5)
+    ref = glass_law(follow_gap=True, rtol=1e-10, rigid_tol=0.0)
+    laws = [glass_law(follow_gap=True, rigid_tol=t) for t in tols]
     taken = dict.fromkeys(tols, 0)
-    for _ in range(30):
-        rows = state.data.copy()
-        F_ref = laws[1].step(i, j, gap, v, dt, PairState.from_rows(rows.copy()))[0]
-        for tol, law in zip(tols, laws[2:]):
+    for i, j, gap, v, dt, rows, *_ in _kicked_film_pairs(glass_law(follow_gap=True)):
+        F_ref = ref.step(i, j, gap, v, dt, PairState.from_rows(rows.copy()))[0]
+        for tol, law in zip(tols, laws):
             F, s, n_sub = law.step(i, j, gap, v, dt, PairState.from_rows(rows.copy()), substeps=True)
             one = (n_sub == 1) & (s == L.FILM_APPROACH) & (rows[:, 0] == 1)
             taken[tol] += int(one.sum())
             assert np.all(np.abs(F - F_ref)[one] <= tol * np.abs(F_ref)[one]), tol
-        F = laws[0].step(i, j, gap, v, dt, state)[0]
-        v = v - F * dt / m + rng.normal(0.0, 1e-3, n)
-        gap = gap - v * dt
     assert taken[3e-4] > 1500 and taken[1e-4] > 1000 and taken[3e-5] > 500
 
 

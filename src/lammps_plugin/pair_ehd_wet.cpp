@@ -37,32 +37,6 @@ ehd::TangentialCoeffs coeffs_of(double E, double nu, double mu, double mu_r, dou
   return c;
 }
 
-// the record held for partner tag t among an atom's contacts (width doubles each), or nullptr. The search
-// starts at `from` and wraps around; a match leaves `from` after it: a step looks the contacts up in the
-// order the last one held them, so each lookup of an atom's neighbours matches at once
-const double *find_record(const std::vector<double> &held, tagint t, int width, std::size_t &from)
-{
-  const std::size_t n = held.size();
-  if (from >= n) from = 0;
-  for (std::size_t k = from; k < n; k += width)
-    if (static_cast<tagint>(held[k]) == t) {
-      from = k + width;
-      return held.data() + k + 1;
-    }
-  for (std::size_t k = 0; k < from; k += width)
-    if (static_cast<tagint>(held[k]) == t) {
-      from = k + width;
-      return held.data() + k + 1;
-    }
-  return nullptr;
-}
-
-void hold(std::vector<double> &held, tagint partner, const double *rec)
-{
-  held.push_back(static_cast<double>(partner));
-  held.insert(held.end(), rec, rec + ehd::RECORD);
-}
-
 double positive(const char *what, const char *arg, LAMMPS *lmp)
 {
   const double x = utils::numeric(FLERR, arg, false, lmp);
@@ -316,32 +290,27 @@ void PairEhdWet::compute(int eflag, int vflag)
   const int nlocal = atom->nlocal;
   const bool replay = update->setupflag != 0;    // the setup of a run: no time passes, the last forces again
   const double dt = update->dt;
-  const int width = contacts_->width;
-  auto &held = contacts_->held;
-
-  if (static_cast<int>(previous_.size()) < nlocal) previous_.resize(nlocal);
-  cursor_.assign(nlocal, 0);
-  for (int i = 0; i < nlocal; ++i) {
-    previous_[i].swap(held[i]);
-    held[i].clear();
-  }
   // the lowest tag of an atom that is not finite, the lowest failed pair, (negated) the most doubles an
-  // atom holds, the lowest tag of an atom larger than the cut-offs took its type's atoms at init
+  // atom can hold (fix ehd/contacts's bound), the lowest tag of an atom larger than the cut-offs took its type's atoms at init
   bigint bad[4] = {NONE, NONE, 0, NONE};
   check_atoms(bad[0], bad[3]);
   bigint too_long = NONE;
   double *liquid = begin_bridges(too_long);    // bridge yes: the atoms' liquid (else nullptr)
 
+  // the records, one slot per pair of the list in its order (fix ehd/contacts), stepped in place
+  contacts_->use_table(list);
+  unsigned char *in_use = contacts_->in_use();
   const int inum = list->inum;
+  std::size_t k = 0;
   for (int ii = 0; ii < inum; ++ii) {
     const int i = list->ilist[ii];
     const int *jlist = list->firstneigh[i];
-    for (int jj = 0; jj < list->numneigh[i]; ++jj) {
+    const int jnum = list->numneigh[i];
+    for (int jj = 0; jj < jnum; ++jj, ++k) {
       const int j = jlist[jj] & NEIGHMASK;
       const bool i_first = tag[i] < tag[j];
       const int a = i_first ? i : j, b = i_first ? j : i;
-      const double *old = find_record(previous_[i], tag[j], width, cursor_[i]);
-      if (!old && j < nlocal) old = find_record(previous_[j], tag[i], width, cursor_[j]);
+      const bool old = in_use[k] != 0;
       if (replay && !old) continue;
       // the range of the film, or of two liquid layers that touch (B1, bridge.h)
       const double range = liquid ? std::max(cutoff_, ehd::layer_thickness(liquid0_[a], radius[a]) +
@@ -368,17 +337,8 @@ void PairEhdWet::compute(int eflag, int vflag)
       p.gap = r - radius[a] - radius[b] + (settings_.fluid.film ? 0.5 * u * dt : 0.0);
       p.u = u;
       if (!old && !(p.gap <= range + std::fabs(u) * dt)) continue;    // out of range, and stays out
-      // stepped where atom i holds it: dropped again below if not worth keeping
-      std::vector<double> &mine = held[i];
-      const std::size_t at = mine.size();
-      mine.push_back(static_cast<double>(tag[j]));
-      if (old) {
-        mine.insert(mine.end(), old, old + ehd::RECORD);
-      } else {
-        mine.resize(at + 1 + ehd::RECORD);
-        ehd::clear_record(mine.data() + at + 1);
-      }
-      double *rec = mine.data() + at + 1;
+      double *rec = contacts_->slot(k) + 1;
+      if (!old) ehd::clear_record(rec);
       if (!replay) {
         for (int d = 0; d < 3; ++d) {
           p.wa[d] = omega[a][d];
@@ -394,16 +354,13 @@ void PairEhdWet::compute(int eflag, int vflag)
           bad[1] = std::min(bad[1], (static_cast<bigint>(tag[a]) << 32) | static_cast<bigint>(tag[b]));
         if (liquid) step_bridge(rec, p, a, b, liquid, too_long);
       }
-      if (!ehd::worth_keeping(rec)) {
-        mine.resize(at);
-        continue;
-      }
+      in_use[k] = ehd::worth_keeping(rec);
+      if (!in_use[k]) continue;
       if (rec[ehd::REC_BRIDGE] > 0.0) {    // a pair across ranks (or periodic images) is here twice
         const double w = j < nlocal ? 1.0 : 0.5;
         bridge_vector_[0] += w;
         bridge_vector_[1] += w * rec[ehd::REC_BRIDGE];
       }
-      if (j < nlocal) hold(held[j], tag[i], rec);
       const double sgn = i_first ? 1.0 : -1.0;
       const double *ti = rec + (i_first ? ehd::REC_TORQUE_A : ehd::REC_TORQUE_B);
       const double *tj = rec + (i_first ? ehd::REC_TORQUE_B : ehd::REC_TORQUE_A);
@@ -422,7 +379,7 @@ void PairEhdWet::compute(int eflag, int vflag)
                      x[i][2] - x[j][2]);
     }
   }
-  bad[2] = -static_cast<bigint>(contacts_->largest_here());
+  bad[2] = -static_cast<bigint>(contacts_->table_bound());
   MPI_Allreduce(MPI_IN_PLACE, bad, 4, MPI_LMP_BIGINT, MPI_MIN, world);
   contacts_->note_largest(static_cast<std::size_t>(-bad[2]));
   finish_bridges(too_long);
@@ -442,11 +399,7 @@ void PairEhdWet::compute(int eflag, int vflag)
 double PairEhdWet::single(int i, int j, int, int, double, double, double, double &fforce)
 {
   // the force of the last step (compute pair/local runs after it): nothing is stepped here
-  const int width = contacts_->width;
-  std::size_t from = 0;
-  const double *rec = find_record(contacts_->held[i], atom->tag[j], width, from);
-  from = 0;
-  if (!rec && j < atom->nlocal) rec = find_record(contacts_->held[j], atom->tag[i], width, from);
+  const double *rec = contacts_->record(i, j);
   fforce = 0.0;
   for (int k = 0; k < single_extra; ++k) svector[k] = 0.0;
   if (!rec) return 0.0;

@@ -12,7 +12,8 @@
 // dry limit (no film: Hertz with the e_dry damping on overlaps and the solid tangential parts;
 // ehd::dry_step). ck auto: per pair the calibrated (ck, cs) at its St, eps at the cut-off (ck_table.cpp).
 // Each contact's state (the normal law's row, the tangential history:
-// wet_contact.h) is a record of fix ehd/contacts, kept with its atoms. The neighbour list is half and
+// wet_contact.h) is a record of fix ehd/contacts, kept with its atoms and, between re-neighbourings, in a table
+// aligned with the neighbour list, where compute steps it in place. The neighbour list is half and
 // newton off, with cut-offs R_i,max + R_j,max + CUTOFF per pair of types: a pair across ranks is computed
 // on both, each rank applying the forces to its own atom, both from the atom with the lower tag to the
 // other, so that the two copies of the record evolve alike. With bridge yes, liquid bridges (bridge.h) between
@@ -66,8 +67,6 @@ class PairEhdWet : public Pair {
   std::vector<std::vector<ehd::TangentialCoeffs>> tc_;   // per type pair
   std::vector<double> maxrad_;               // per type: the largest radius (m), at init
   class FixEhdContacts *contacts_ = nullptr;
-  std::vector<std::vector<double>> previous_;  // the records of the last step, per owned atom
-  std::vector<std::size_t> cursor_;  // per owned atom: where the next search of previous_ starts (find_record)
 
   // liquid bridges (bridge yes): their law, d_liquid's index, its values at the start of the step (owned and
   // ghost atoms), the range they need beyond the radii (m), compute pair's vector

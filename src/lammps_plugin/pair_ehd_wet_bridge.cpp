@@ -31,7 +31,7 @@ void PairEhdWet::init_bridges()
   for (int i = 0; i < atom->nlocal; ++i) {
     most[0] = std::max(most[0], l[i]);
     most[1] = std::max(most[1], ehd::layer_thickness(l[i], atom->radius[i]));
-    const auto &c = contacts_->held[i];
+    const auto &c = contacts_->held(i);
     for (std::size_t k = 0; k < c.size(); k += contacts_->width) most[0] = std::max(most[0], c[k + 1 + ehd::REC_BRIDGE]);
   }
   MPI_Allreduce(MPI_IN_PLACE, most, 2, MPI_DOUBLE, MPI_MAX, world);

@@ -5,12 +5,14 @@
 
 Each case runs in its own process (``mpiexec -n RANKS`` of the mpich wheel for more than one rank), once with
 each plugin folder (a folder holding ``ehdplugin.so``; default candidate: the package's plugin folder), and
-writes x, v and omega of every atom in tag order; the two runs must agree to the bit. Cases: the 2,000-bead
-``bed`` of benchmarks/bench_lammps.py (every neighbour in the film) with a skin of 2 um (re-neighbouring
-every few steps), run in two halves (a second setup: the forces of the last step replayed), and the example
-decks examples/lammps/in.settling_bed (``pitch 2.05``: neighbours start within the film), in.shear (wet)
-and in.two_spheres, ``--steps`` each. Prints one JSON line (per case and rank count: identical or the
-largest difference) and exits 1 when any differs.
+writes the tag, x, v and omega of every atom in tag order; the two runs must agree to the bit. Cases: the
+2,000-bead ``bed`` of benchmarks/bench_lammps.py (every neighbour in the film) with a skin of 2 um
+(re-neighbouring every few steps), run in two halves (a second setup: the forces of the last step replayed);
+``commands``: that bed with what reads or changes the records within and between runs (compute pair/local
+every 10 steps, restart files, delete_atoms, run 0, create_atoms); the example decks
+examples/lammps/in.settling_bed (``pitch 2.05``: neighbours start within the film), in.shear (wet) and
+in.two_spheres; ``--steps`` each. Prints one JSON line (per case and rank count: identical or the largest
+difference) and exits 1 when any differs.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 DECKS = HERE.parent / "examples" / "lammps"
-CASES = ("bed", "settling_bed", "shear", "two_spheres")
+CASES = ("bed", "commands", "settling_bed", "shear", "two_spheres")
 
 
 def child(case, plugin_dir, steps, out):
@@ -39,14 +41,23 @@ def child(case, plugin_dir, steps, out):
     lammps_plugin.PLUGIN_DIR = Path(plugin_dir).resolve()
     with tempfile.TemporaryDirectory() as work:
         os.chdir(work)  # the decks write their outputs here
-        if case == "bed":
+        if case in ("bed", "commands"):
             sys.path.insert(0, str(HERE))
             import bench_lammps
 
             lmp = lammps_plugin.lammps(cmdargs=["-log", "none", "-screen", "none"])
             bench_lammps.build(lmp, 2000, bench_lammps.GAPS["bed"], 3, wet=True)
             lmp.command("neighbor 2e-6 bin")  # a thin skin: re-neighbourings (and migrations) within the run
+            if case == "commands":  # what reads or changes the records between and within runs
+                lmp.commands_list(["compute pl all pair/local p1 p2 p3 p4",
+                                   "compute fsum all reduce sum c_pl[1] inputs local",
+                                   "thermo_style custom step c_fsum", "thermo 10", f"restart {steps // 4} r.*.bin"])
             lmp.command(f"run {steps // 2}")
+            if case == "commands":
+                lmp.commands_list(["region gone block 0 3e-3 0 3e-3 INF INF units box",
+                                   "delete_atoms region gone compress no", "run 0 post no",
+                                   "create_atoms 1 single 1.5e-3 1.5e-3 5e-3 units box",
+                                   "set atom 2001 diameter 1e-3", "set atom 2001 density 2500"])
             lmp.command(f"run {steps - steps // 2}")
         else:
             deck = {"settling_bed": ["-var", "pitch", "2.05", "-var", "stir", "0.01"],
@@ -55,10 +66,12 @@ def child(case, plugin_dir, steps, out):
                                                 *deck])
             lmp.file(str(DECKS / f"in.{case}"))
         n = lmp.get_natoms()
-        state = [np.ctypeslib.as_array(lmp.gather_atoms(name, 1, 3), shape=(n * 3,)).copy()
+        ids = np.ctypeslib.as_array(lmp.gather_atoms_concat("id", 0, 1)).reshape(n).copy()
+        state = [np.ctypeslib.as_array(lmp.gather_atoms_concat(name, 1, 3)).reshape(n, 3).copy()
                  for name in ("x", "v", "omega")]
         if lmp.extract_setting("world_rank") == 0:
-            np.save(out, np.stack(state))
+            order = np.argsort(ids)
+            np.save(out, np.concatenate([ids[order, None].astype(float), *(s[order] for s in state)], axis=1))
         lmp.close()
 
 

@@ -290,8 +290,9 @@ void PairEhdWet::compute(int eflag, int vflag)
   const int nlocal = atom->nlocal;
   const bool replay = update->setupflag != 0;    // the setup of a run: no time passes, the last forces again
   const double dt = update->dt;
-  // the lowest tag of an atom that is not finite, the lowest failed pair, (negated) the most doubles an
-  // atom can hold (fix ehd/contacts's bound), the lowest tag of an atom larger than the cut-offs took its type's atoms at init
+  // the lowest tag of an atom that is not finite, the lowest failed pair, (negated) the most doubles an atom
+  // can hold (fix ehd/contacts's bound), the lowest tag of an atom larger than the cut-offs took its type's atoms
+  // at init
   bigint bad[4] = {NONE, NONE, 0, NONE};
   check_atoms(bad[0], bad[3]);
   bigint too_long = NONE;

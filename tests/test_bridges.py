@@ -283,6 +283,60 @@ def test_bridge_nonsense_stops_with_one_error_line(tmp_path, setup, says):
     assert done.returncode != 0 and len(errors) == 1 and says in errors[0], done.stdout[-2000:]
 
 
+L0 = 1.25e-12  # each bead's liquid in the reach decks, m^3 (V/R^3 = 1e-2): the reach is (W3) of 2 L0, 1.36e-4 m
+
+
+def _reach_deck(who, grow, then="fix grow all set 10 0 atom {who} d_liquid v_more\nrun 40"):
+    """Three beads of R 0.5 mm along x, each with ``L0``: 1 and 2 approaching each other (gap 20 um, 0.1 m/s
+    each; across the two ranks' boundary x = 0 on 2 ranks), 3 far off; after 20 steps, ``then`` gives bead
+    ``who`` the liquid ``grow`` (by default mid-run: ``fix set`` every 10 steps)."""
+    return "\n".join([
+        "units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box",
+        f"create_atoms 1 single {-(R + 1e-5)!r} 0 0", f"create_atoms 1 single {R + 1e-5!r} 0 0",
+        "create_atoms 1 single -0.008 0 0", f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
+        "fix liq all property/atom d_liquid", f"set type 1 d_liquid {L0!r}", "set atom 1 vx 0.1", "set atom 2 vx -0.1",
+        "comm_modify vel yes", f"pair_style ehd/wet 1e-3 1e-6 bridge yes surface_tension {GAMMA}",
+        "pair_coeff 1 1 6e10 0.23", "fix nve all nve/sphere", "compute br all pair ehd/wet", "variable l atom d_liquid",
+        "compute lsum all reduce sum v_l", "thermo_style custom step c_br[1] c_br[2] c_lsum",
+        "thermo_modify format float %.17g", "thermo 10", "timestep 1e-6", "run 20", f"variable more atom {grow!r}",
+        then.format(who=who)]) + "\n"
+
+
+@pytest.mark.parametrize("ranks", [1, 2])
+@pytest.mark.parametrize(("who", "grow", "then", "says"), [
+    # bead 3's layer 2 h = 6.4e-4 m, beyond the reach, and no partner: the next step stops, naming bead 3
+    (3, 1e-9, None, "liquid layer of atom 3 reaches"),
+    # bead 2's layer 3.2e-5 m (within the reach), but its bridge with 1, forming at once (gap 16 um <= h_1 +
+    # h_2), holds 0.067 (41 L0) = 2.7 L0 > 2 L0: the step in which it forms stops, naming the pair's lower tag
+    (2, 40 * L0, None, "liquid layer of atom 1 reaches"),
+    # the same liquid set between two runs, the second with pre no: no init, so the first run's cut-offs
+    (2, 40 * L0, "set atom {who} d_liquid v_more\nrun 40 pre no", "liquid layer of atom 1 reaches"),
+])
+def test_a_bridge_or_layer_beyond_the_reach_stops_the_run(tmp_path, ranks, who, grow, then, says):
+    done = lmp_tests._run_lmp(_reach_deck(who, grow) if then is None else _reach_deck(who, grow, then), tmp_path,
+                              ranks)
+    text = done.stdout + done.stderr
+    errors = [ln for ln in text.splitlines() if ln.startswith("ERROR")]
+    assert done.returncode != 0 and len(errors) == 1, text[-3000:]
+    assert says in errors[0] and "beyond the neighbour cut-offs set at the start of the run" in errors[0], errors[0]
+    steps = [int(ln.split()[0]) for ln in done.stdout.splitlines() if ln.split()[:1] and ln.split()[0].isdigit()]
+    assert max(steps) >= 20  # the first run went through
+
+
+def test_a_new_run_takes_the_cut_offs_from_the_grown_liquid(tmp_path):
+    """The bridge case above, its liquid set between two runs instead: the second run's init takes the reach
+    from it, the bridge of 2.7 L0 forms, and the liquid is kept."""
+    done = lmp_tests._run_lmp(_reach_deck(2, 40 * L0, "set atom {who} d_liquid v_more\nrun 40"), tmp_path)
+    assert done.returncode == 0, done.stdout[-3000:]
+    rows = [ln.split() for ln in done.stdout.splitlines() if ln.split()[:1] == ["60"]]
+    count, held, free = (float(w) for w in rows[-1][1:4])
+    v = bridge.take_fraction(R, R) * 41 * L0
+    assert count == 1 and held == pytest.approx(v, rel=1e-15)
+    assert bridge.rupture_distance(v, 0.0) > bridge.rupture_distance(2 * L0, 0.0)  # beyond the first run's reach
+    assert free + held == pytest.approx(42 * L0, rel=1e-15)
+
+
 def test_bridgelaw_names_its_bad_parameters():
     from ehdcollide.core.errors import InputError
 

@@ -1,6 +1,7 @@
 """Run the LAMMPS decks of this folder, check them, and plot the sheared layer wet against dry.
 
     python examples/lammps/run_examples.py                 # all decks, one rank; docs/figures/lammps_shear.png
+                                                           # and docs/figures/lammps_pendular.png
     python examples/lammps/run_examples.py --ranks 2       # each deck under mpiexec -n 2
     python examples/lammps/run_examples.py --only shear --out /tmp/run
 
@@ -10,7 +11,9 @@ with the end of its output and the script exits 1; otherwise it prints one line 
 Started under ``mpiexec`` itself, it says so and exits 2 on every rank.
 ``in.two_spheres``'s restitution is compared with ``collide(model="lat")`` for the same case;
 ``in.shear`` runs wet and dry (``-var wet 0``) and the figure shows their shear stresses (a mean over
-``--window`` steps) against the shear strain.
+``--window`` steps) against the shear strain. ``in.pendular_column`` runs with liquid bridges and without
+(``-var wet 0``): the two deposits, their run-out, height and flank angle, and the liquid's total, which must
+not change (a relative change above ``LIQUID_TOL`` fails the deck).
 """
 
 from __future__ import annotations
@@ -27,6 +30,11 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 BIN = Path(sys.executable).parent
+FIGURES = HERE.parents[1] / "docs" / "figures"
+#: the liquid's total may change by its sums' round-off only (relative): compute reduce and compute pair add a
+#: thousand values or more in an order that changes with the atoms' order (the dry run, whose liquid never
+#: moves, shows a change of the same size)
+LIQUID_TOL = 1e-13
 
 
 class DeckFailed(RuntimeError):
@@ -122,14 +130,121 @@ def plot_shear(rows, path, window):
     plt.close(fig)
 
 
+def pendular(out, ranks, steps=None, settle=None):
+    """The pendular column wet and dry: the line and ``{"wet": ..., "dry": ...}``, each with its rows (time,
+    front, height, kinetic energy, pair and wall bridges, liquid free, in pair bridges, in wall bridges, total)
+    and the deposit (:func:`deposit`) of its dump. DeckFailed when the liquid's total changes by more than
+    ``LIQUID_TOL`` of itself."""
+    runs = {}
+    for name, wet in (("wet", 1), ("dry", 0)):
+        variables = {"wet": wet, **({"steps": steps} if steps is not None else {}),
+                     **({"settle": settle} if settle is not None else {})}
+        text = run_deck("in.pendular_column", out, ranks, variables,
+                        outputs=(f"pendular_{name}.dat", f"pendular_{name}.dump"))
+        rows = np.loadtxt(out / f"pendular_{name}.dat", comments="#", ndmin=2)
+        total = rows[:, 9]
+        change = float(np.abs(total - total[0]).max() / total[0])
+        printed = re.search(r"relative change over the run ([0-9.eE+-]+)", text)
+        if printed is None:
+            raise DeckFailed(f"in.pendular_column printed no liquid total:\n{text[-2000:]}")
+        change = max(change, abs(float(printed.group(1))))
+        if change > LIQUID_TOL:
+            raise DeckFailed(f"in.pendular_column ({name}): the liquid's total changed by {change:.2e} of itself")
+        runs[name] = {"rows": rows, "liquid_change": change,
+                      **deposit(np.loadtxt(out / f"pendular_{name}.dump", skiprows=9, ndmin=2))}
+    parts = [f"{k} run-out {v['runout'] * 1e3:.1f} mm, height {v['height'] * 1e3:.1f} mm (at the wall "
+             f"{v['wall'] * 1e3:.1f} mm), flank "
+             f"{v['angle']:.0f} deg, bridges {v['rows'][-1, 4]:g} + {v['rows'][-1, 5]:g} at walls, liquid's "
+             f"total changed by {v['liquid_change']:.1e}" for k, v in runs.items()]
+    return "pendular column: " + "; ".join(parts), runs
+
+
+#: the deposit's bins along x (the largest diameter) and the floor's top (the floor beads' centres at a/2)
+BIN_X, FLOOR_TOP = 2e-3, 1.1e-3 + 1e-3
+
+
+def deposit(beads):
+    """The deposit of a dump's beads (columns id type radius x y z ...): its profile (the highest bead top in
+    each bin of ``BIN_X`` along x, above the floor), run-out (the end of the first bin from the wall x = 0 that
+    holds no bead: rollers beyond a gap do not count), height (the profile's largest but in the first bin,
+    where the wet run leaves a sheet of beads held by their bridges with the wall: ``wall``, that bin's height)
+    and flank angle (degrees: a straight line fitted to the profile between a quarter and three quarters of the
+    height, from the highest bin to the run-out)."""
+    x, z, r = beads[:, 3], beads[:, 5], beads[:, 2]
+    k = (x // BIN_X).astype(int)
+    profile = np.zeros(k.max() + 1)
+    np.maximum.at(profile, k, z + r - FLOOR_TOP)
+    empty = np.flatnonzero(profile <= 0)
+    end = int(empty[0]) if len(empty) else len(profile)
+    height = float(profile[1:end].max())
+    centres = (np.arange(len(profile)) + 0.5) * BIN_X
+    top = 1 + int(np.argmax(profile[1:end]))
+    flank = [i for i in range(top, end) if 0.25 * height <= profile[i] <= 0.75 * height]
+    slope = np.polyfit(centres[flank], profile[flank], 1)[0] if len(flank) >= 2 else np.nan
+    return {"x": x, "z": z, "r": r, "centres": centres[:end], "profile": profile[:end], "runout": end * BIN_X,
+            "height": height, "wall": float(profile[0]), "angle": float(np.degrees(np.arctan(-slope))), "flank": flank}
+
+
+def plot_pendular(runs, path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import EllipseCollection
+
+    colours = {"wet": "tab:blue", "dry": "tab:red"}
+    labels = {"wet": "wet (bridge yes)", "dry": "dry (bridge no)"}
+    fig = plt.figure(figsize=(8, 6.4))
+    grid = fig.add_gridspec(3, 1, height_ratios=(1, 1, 1.1))
+    xmax = 1e3 * max(max(v["x"].max() + v["r"].max() for v in runs.values()), 0.04)
+    for row, name in enumerate(("wet", "dry")):
+        d = runs[name]
+        ax = fig.add_subplot(grid[row])
+        sizes, centres = 2e3 * d["r"], np.column_stack([1e3 * d["x"], 1e3 * d["z"]])
+        ax.add_collection(EllipseCollection(sizes, sizes, 0, units="xy", offsets=centres, offset_transform=ax.transData,
+                                            facecolors=colours[name], alpha=0.45, linewidths=0))
+        ax.plot(1e3 * d["centres"], 1e3 * (d["profile"] + FLOOR_TOP), color="k", lw=0.8, drawstyle="steps-mid")
+        if d["flank"]:
+            c, p = d["centres"][d["flank"]], d["profile"][d["flank"]]
+            fit = np.polyfit(c, p, 1)
+            ax.plot(1e3 * c, 1e3 * (np.polyval(fit, c) + FLOOR_TOP), color="k", lw=2)
+        ax.axhline(1e3 * FLOOR_TOP, color="0.5", lw=0.8)
+        ax.set_xlim(0, xmax)
+        ax.set_ylim(0, 1e3 * (max(max(v["height"], v["wall"]) for v in runs.values()) + FLOOR_TOP) * 1.1)
+        ax.set_aspect("equal")
+        ax.set_ylabel("z (mm)")
+        ax.set_title(f"{labels[name]}: run-out {1e3 * d['runout']:.1f} mm, height {1e3 * d['height']:.1f} mm "
+                     f"(at the wall {1e3 * d['wall']:.1f} mm), flank {d['angle']:.0f} deg", fontsize=9)
+    ax.set_xlabel("x (mm)")
+    ax = fig.add_subplot(grid[2])
+    for name, d in runs.items():
+        t = d["rows"]
+        ax.plot(1e3 * t[:, 0], 1e3 * t[:, 1], color=colours[name], label=f"{labels[name]}: front (largest x)")
+    ax.set_xlabel("time after the gate's removal (ms)")
+    ax.set_ylabel("front (mm)")
+    twin = ax.twinx()
+    wet = runs["wet"]["rows"]
+    twin.plot(1e3 * wet[:, 0], wet[:, 4], color="tab:blue", ls="--", label="wet: pair bridges")
+    twin.set_ylabel("pair bridges")
+    lines = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+    ax.legend(lines, [ln.get_label() for ln in lines], frameon=False, fontsize=8, loc="center right")
+    fig.suptitle("A column of glass beads (R 0.9-1 mm) released on a rough floor, with water's bridges and without",
+                 fontsize=10)
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--ranks", type=int, default=1)
     p.add_argument("--out", type=Path, default=Path("lammps_examples_out"), help="folder the decks run in")
-    p.add_argument("--only", choices=("two_spheres", "settling_bed", "shear"), action="append")
+    p.add_argument("--only", choices=("two_spheres", "settling_bed", "shear", "pendular"), action="append")
     p.add_argument("--steps", type=int, help="steps of each deck (default: the deck's own)")
     p.add_argument("--window", type=int, default=1000, help="steps the plotted shear stress is averaged over")
-    p.add_argument("--figure", type=Path, default=HERE.parents[1] / "docs" / "figures" / "lammps_shear.png")
+    p.add_argument("--figure", type=Path, default=FIGURES / "lammps_shear.png")
+    p.add_argument("--pendular-figure", type=Path, default=FIGURES / "lammps_pendular.png")
     args = p.parse_args(argv)
     if args.ranks < 1:
         print("run_examples: --ranks must be >= 1", file=sys.stderr)
@@ -138,13 +253,17 @@ def main(argv=None):
         print("run_examples: run this script without mpiexec; --ranks N runs each deck under mpiexec -n N",
               file=sys.stderr)
         return 2
-    chosen = args.only or ["two_spheres", "settling_bed", "shear"]
+    chosen = args.only or ["two_spheres", "settling_bed", "shear", "pendular"]
     try:
         for name in chosen:
             if name == "shear":
                 line, rows = shear(args.out, args.ranks, args.steps)
                 plot_shear(rows, args.figure, args.window)
                 line += f"; figure {args.figure}"
+            elif name == "pendular":
+                line, runs = pendular(args.out, args.ranks, args.steps)
+                plot_pendular(runs, args.pendular_figure)
+                line += f"; figure {args.pendular_figure}"
             else:
                 line = {"two_spheres": two_spheres, "settling_bed": settling_bed}[name](args.out, args.ranks,
                                                                                         args.steps)

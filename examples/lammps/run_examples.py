@@ -130,14 +130,15 @@ def plot_shear(rows, path, window):
     plt.close(fig)
 
 
-def pendular(out, ranks, steps=None, settle=None):
-    """The pendular column wet and dry: the line and ``{"wet": ..., "dry": ...}``, each with its rows (time,
-    front, height, kinetic energy, pair and wall bridges, liquid free, in pair bridges, in wall bridges, total)
-    and the deposit (:func:`deposit`) of its dump. DeckFailed when the liquid's total changes by more than
+def pendular(out, ranks, steps=None, settle=None, radius=1e-3):
+    """The pendular column wet and dry, the beads' largest radius ``radius`` (the deck scales its lattice, dt,
+    roughness and steps with it): the line and ``{"wet": ..., "dry": ...}``, each with its rows (time, front,
+    height, kinetic energy, pair and wall bridges, liquid free, in pair bridges, in wall bridges, total) and
+    the deposit (:func:`deposit`) of its dump. DeckFailed when the liquid's total changes by more than
     ``LIQUID_TOL`` of itself."""
     runs = {}
     for name, wet in (("wet", 1), ("dry", 0)):
-        variables = {"wet": wet, **({"steps": steps} if steps is not None else {}),
+        variables = {"wet": wet, "R": radius, **({"steps": steps} if steps is not None else {}),
                      **({"settle": settle} if settle is not None else {})}
         text = run_deck("in.pendular_column", out, ranks, variables,
                         outputs=(f"pendular_{name}.dat", f"pendular_{name}.dump"))
@@ -151,7 +152,7 @@ def pendular(out, ranks, steps=None, settle=None):
         if change > LIQUID_TOL:
             raise DeckFailed(f"in.pendular_column ({name}): the liquid's total changed by {change:.2e} of itself")
         runs[name] = {"rows": rows, "liquid_change": change,
-                      **deposit(np.loadtxt(out / f"pendular_{name}.dump", skiprows=9, ndmin=2))}
+                      **deposit(np.loadtxt(out / f"pendular_{name}.dump", skiprows=9, ndmin=2), radius)}
     parts = [f"{k} run-out {v['runout'] * 1e3:.1f} mm, height {v['height'] * 1e3:.1f} mm (at the wall "
              f"{v['wall'] * 1e3:.1f} mm), flank "
              f"{v['angle']:.0f} deg, bridges {v['rows'][-1, 4]:g} + {v['rows'][-1, 5]:g} at walls, liquid's "
@@ -159,33 +160,34 @@ def pendular(out, ranks, steps=None, settle=None):
     return "pendular column: " + "; ".join(parts), runs
 
 
-#: the deposit's bins along x (the largest diameter) and the floor's top (the floor beads' centres at a/2)
-BIN_X, FLOOR_TOP = 2e-3, 1.1e-3 + 1e-3
-
-
-def deposit(beads):
-    """The deposit of a dump's beads (columns id type radius x y z ...): its profile (the highest bead top in
-    each bin of ``BIN_X`` along x, above the floor), run-out (the end of the first bin from the wall x = 0 that
+def deposit(beads, radius=1e-3):
+    """The deposit of a dump's beads (columns id type radius x y z ...; ``radius`` the deck's ``R``): its
+    profile (the highest bead top in each bin of ``2 R`` along x, above the floor's top ``2.1 R``: the floor
+    beads of radius R at ``a/2 = 1.1 R``), run-out (the end of the first bin from the wall x = 0 that
     holds no bead: rollers beyond a gap do not count), height (the profile's largest but in the first bin,
     where the wet run leaves a sheet of beads held by their bridges with the wall: ``wall``, that bin's height)
     and flank angle (degrees: a straight line fitted to the profile between a quarter and three quarters of the
     height, from the highest bin to the run-out)."""
     x, z, r = beads[:, 3], beads[:, 5], beads[:, 2]
-    k = (x // BIN_X).astype(int)
+    width, floor = 2 * radius, 2.1 * radius
+    k = (x // width).astype(int)
     profile = np.zeros(k.max() + 1)
-    np.maximum.at(profile, k, z + r - FLOOR_TOP)
+    np.maximum.at(profile, k, z + r - floor)
     empty = np.flatnonzero(profile <= 0)
     end = int(empty[0]) if len(empty) else len(profile)
     height = float(profile[1:end].max())
-    centres = (np.arange(len(profile)) + 0.5) * BIN_X
+    centres = (np.arange(len(profile)) + 0.5) * width
     top = 1 + int(np.argmax(profile[1:end]))
     flank = [i for i in range(top, end) if 0.25 * height <= profile[i] <= 0.75 * height]
     slope = np.polyfit(centres[flank], profile[flank], 1)[0] if len(flank) >= 2 else np.nan
-    return {"x": x, "z": z, "r": r, "centres": centres[:end], "profile": profile[:end], "runout": end * BIN_X,
-            "height": height, "wall": float(profile[0]), "angle": float(np.degrees(np.arctan(-slope))), "flank": flank}
+    return {"x": x, "z": z, "r": r, "centres": centres[:end], "profile": profile[:end], "runout": end * width,
+            "floor": floor, "radius": radius, "height": height, "wall": float(profile[0]),
+            "angle": float(np.degrees(np.arctan(-slope))), "flank": flank}
 
 
-def plot_pendular(runs, path):
+def plot_pendular(by_radius, path):
+    """One column of panels per radius (``{radius: pendular()'s runs}``): the wet and the dry deposit (the beads,
+    the profile, the fitted flank), and below, the fronts against time."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -194,45 +196,46 @@ def plot_pendular(runs, path):
 
     colours = {"wet": "tab:blue", "dry": "tab:red"}
     labels = {"wet": "wet (bridge yes)", "dry": "dry (bridge no)"}
-    fig = plt.figure(figsize=(8, 6.4))
-    grid = fig.add_gridspec(3, 1, height_ratios=(1, 1, 1.1))
-    xmax = 1e3 * max(max(v["x"].max() + v["r"].max() for v in runs.values()), 0.04)
-    for row, name in enumerate(("wet", "dry")):
-        d = runs[name]
-        ax = fig.add_subplot(grid[row])
-        sizes, centres = 2e3 * d["r"], np.column_stack([1e3 * d["x"], 1e3 * d["z"]])
-        ax.add_collection(EllipseCollection(sizes, sizes, 0, units="xy", offsets=centres, offset_transform=ax.transData,
-                                            facecolors=colours[name], alpha=0.45, linewidths=0))
-        ax.plot(1e3 * d["centres"], 1e3 * (d["profile"] + FLOOR_TOP), color="k", lw=0.8, drawstyle="steps-mid")
-        if d["flank"]:
-            c, p = d["centres"][d["flank"]], d["profile"][d["flank"]]
-            fit = np.polyfit(c, p, 1)
-            ax.plot(1e3 * c, 1e3 * (np.polyval(fit, c) + FLOOR_TOP), color="k", lw=2)
-        ax.axhline(1e3 * FLOOR_TOP, color="0.5", lw=0.8)
-        ax.set_xlim(0, xmax)
-        ax.set_ylim(0, 1e3 * (max(max(v["height"], v["wall"]) for v in runs.values()) + FLOOR_TOP) * 1.1)
-        ax.set_aspect("equal")
-        ax.set_ylabel("z (mm)")
-        ax.set_title(f"{labels[name]}: run-out {1e3 * d['runout']:.1f} mm, height {1e3 * d['height']:.1f} mm "
-                     f"(at the wall {1e3 * d['wall']:.1f} mm), flank {d['angle']:.0f} deg", fontsize=9)
-    ax.set_xlabel("x (mm)")
-    ax = fig.add_subplot(grid[2])
-    for name, d in runs.items():
-        t = d["rows"]
-        ax.plot(1e3 * t[:, 0], 1e3 * t[:, 1], color=colours[name], label=f"{labels[name]}: front (largest x)")
-    ax.set_xlabel("time after the gate's removal (ms)")
-    ax.set_ylabel("front (mm)")
-    twin = ax.twinx()
-    wet = runs["wet"]["rows"]
-    twin.plot(1e3 * wet[:, 0], wet[:, 4], color="tab:blue", ls="--", label="wet: pair bridges")
-    twin.set_ylabel("pair bridges")
-    lines = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
-    ax.legend(lines, [ln.get_label() for ln in lines], frameon=False, fontsize=8, loc="center right")
-    fig.suptitle("A column of glass beads (R 0.9-1 mm) released on a rough floor, with water's bridges and without",
-                 fontsize=10)
+    radii = sorted(by_radius, reverse=True)
+    widths = [max(v["x"].max() + v["r"].max() for v in by_radius[r].values()) for r in radii]
+    fig = plt.figure(figsize=(4.5 + 4.5 * len(radii), 6.8))
+    grid = fig.add_gridspec(3, len(radii), height_ratios=(1, 1, 1.2), width_ratios=widths)
+    front = fig.add_subplot(grid[2, :])
+    styles = ("-", ":", "--")
+    for col, radius in enumerate(radii):
+        runs = by_radius[radius]
+        top = 1.1e3 * max(max(v["height"], v["wall"]) + v["floor"] for v in runs.values())
+        for row, name in enumerate(("wet", "dry")):
+            d = runs[name]
+            ax = fig.add_subplot(grid[row, col])
+            sizes, centres = 2e3 * d["r"], np.column_stack([1e3 * d["x"], 1e3 * d["z"]])
+            ax.add_collection(EllipseCollection(sizes, sizes, 0, units="xy", offsets=centres,
+                                                offset_transform=ax.transData, facecolors=colours[name], alpha=0.45,
+                                                linewidths=0))
+            ax.plot(1e3 * d["centres"], 1e3 * (d["profile"] + d["floor"]), color="k", lw=0.8, drawstyle="steps-mid")
+            if len(d["flank"]) >= 2:
+                c, p = d["centres"][d["flank"]], d["profile"][d["flank"]]
+                ax.plot(1e3 * c, 1e3 * (np.polyval(np.polyfit(c, p, 1), c) + d["floor"]), color="k", lw=2)
+            ax.axhline(1e3 * d["floor"], color="0.5", lw=0.8)
+            ax.set_xlim(0, 1.05e3 * widths[col])
+            ax.set_ylim(0, top)
+            ax.set_aspect("equal")
+            ax.set_ylabel("z (mm)")
+            if row == 1:
+                ax.set_xlabel("x (mm)")
+            ax.set_title(f"R {0.9e3 * radius:.2g}-{1e3 * radius:.2g} mm, {labels[name]}: run-out "
+                         f"{1e3 * d['runout']:.1f} mm, height {1e3 * d['height']:.1f} mm, flank {d['angle']:.0f} deg",
+                         fontsize=8)
+            t = d["rows"]
+            front.plot(1e3 * t[:, 0], 1e3 * t[:, 1], color=colours[name], ls=styles[col % 3],
+                       label=f"R {1e3 * radius:.2g} mm, {name}")
+    front.set_xlabel("time after the gate's removal (ms)")
+    front.set_ylabel("front: largest x (mm)")
+    front.legend(frameon=False, fontsize=8, ncol=2)
+    fig.suptitle("A column of glass beads released on a rough floor, with water's bridges and without", fontsize=10)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=110)
     plt.close(fig)
 
 
@@ -245,6 +248,8 @@ def main(argv=None):
     p.add_argument("--window", type=int, default=1000, help="steps the plotted shear stress is averaged over")
     p.add_argument("--figure", type=Path, default=FIGURES / "lammps_shear.png")
     p.add_argument("--pendular-figure", type=Path, default=FIGURES / "lammps_pendular.png")
+    p.add_argument("--pendular-radius", type=float, nargs="+", default=[1e-3, 0.5e-3],
+                   help="the columns' largest bead radii (m), one pair of runs each")
     args = p.parse_args(argv)
     if args.ranks < 1:
         print("run_examples: --ranks must be >= 1", file=sys.stderr)
@@ -261,9 +266,13 @@ def main(argv=None):
                 plot_shear(rows, args.figure, args.window)
                 line += f"; figure {args.figure}"
             elif name == "pendular":
-                line, runs = pendular(args.out, args.ranks, args.steps)
-                plot_pendular(runs, args.pendular_figure)
-                line += f"; figure {args.pendular_figure}"
+                by_radius = {}
+                for radius in args.pendular_radius:
+                    line, by_radius[radius] = pendular(args.out / f"pendular_R{radius:g}", args.ranks, args.steps,
+                                                       radius=radius)
+                    print(f"R {radius:g} m: {line}", flush=True)
+                plot_pendular(by_radius, args.pendular_figure)
+                line = f"pendular column: figure {args.pendular_figure}"
             else:
                 line = {"two_spheres": two_spheres, "settling_bed": settling_bed}[name](args.out, args.ranks,
                                                                                         args.steps)

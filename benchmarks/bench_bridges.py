@@ -88,7 +88,8 @@ def main(argv=None):
         for name, r in out["steps_per_s"].items():
             print(f"bridge {name:>11}: {r:8.1f} steps/s (chunks: {out['spread'][name]}), "
                   f"{out['bridges_at_end'][name]:g} bridges")
-        print(f"ratio bridge no / bridge yes: {out['ratio']} (goal <= {GOAL}); without the pull: {out['ratio_no_pull']}")
+        print(f"ratio bridge no / bridge yes: {out['ratio']} (goal <= {GOAL}); "
+              f"without the pull: {out['ratio_no_pull']}")
     return 0
 
 

@@ -198,7 +198,7 @@ def plot_pendular(by_radius, path):
     labels = {"wet": "wet (bridge yes)", "dry": "dry (bridge no)"}
     radii = sorted(by_radius, reverse=True)
     widths = [max(v["x"].max() + v["r"].max() for v in by_radius[r].values()) for r in radii]
-    fig = plt.figure(figsize=(4.5 + 4.5 * len(radii), 6.8))
+    fig = plt.figure(figsize=(4 + 4 * len(radii), 7.2))
     grid = fig.add_gridspec(3, len(radii), height_ratios=(1, 1, 1.2), width_ratios=widths)
     front = fig.add_subplot(grid[2, :])
     styles = ("-", ":", "--")
@@ -223,9 +223,9 @@ def plot_pendular(by_radius, path):
             ax.set_ylabel("z (mm)")
             if row == 1:
                 ax.set_xlabel("x (mm)")
-            ax.set_title(f"R {0.9e3 * radius:.2g}-{1e3 * radius:.2g} mm, {labels[name]}: run-out "
-                         f"{1e3 * d['runout']:.1f} mm, height {1e3 * d['height']:.1f} mm, flank {d['angle']:.0f} deg",
-                         fontsize=8)
+            flank = "none (it stands)" if np.isnan(d["angle"]) else f"{d['angle']:.0f} deg"
+            ax.set_title(f"R {0.9e3 * radius:.2g}-{1e3 * radius:.2g} mm, {labels[name]}\nrun-out "
+                         f"{1e3 * d['runout']:.1f} mm, height {1e3 * d['height']:.1f} mm, flank {flank}", fontsize=8)
             t = d["rows"]
             front.plot(1e3 * t[:, 0], 1e3 * t[:, 1], color=colours[name], ls=styles[col % 3],
                        label=f"R {1e3 * radius:.2g} mm, {name}")

@@ -29,7 +29,7 @@ def _short(tmp_path, ranks):
 
 def _check(runs):
     wet, dry = runs["wet"]["rows"], runs["dry"]["rows"]
-    assert wet.shape == dry.shape == (1, 10)  # one row (the step after the gate) of the 10 columns
+    assert wet.shape == dry.shape == (1, 10)  # one row (at the gate's removal) of the 10 columns
     assert wet[0, 4] > 10 and wet[0, 5] > 0  # pair bridges and wall bridges formed
     assert dry[0, 4] == 0 and dry[0, 5] == 0 and dry[0, 7] == 0 and dry[0, 8] == 0
     for name, run in runs.items():

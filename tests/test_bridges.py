@@ -267,6 +267,28 @@ def test_a_bead_pulled_off_a_wet_wall(tmp_path):
     assert np.abs(free + held - LIQ).max() <= 4e-16 * LIQ and free[-1] == LIQ
 
 
+def test_unfix_of_a_wet_wall_gives_its_bridges_liquid_back(tmp_path):
+    """A bead at 1e-8 m above a dry wall forms a wall bridge (half its liquid); ``unfix`` of the wall gives that
+    half back to the bead (no liquid lost with the fix's records)."""
+    out = tmp_path / "free.txt"
+    deck = "\n".join([
+        "units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box",
+        f"create_atoms 1 single 0 0 {R + 1e-8!r}", f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
+        "fix liq all property/atom d_liquid", f"set type 1 d_liquid {LIQ!r}", "comm_modify vel yes",
+        f"neighbor {1e-2 * R} bin", f"pair_style ehd/wet 1e-3 1e-7 bridge yes surface_tension {GAMMA}",
+        "pair_coeff 1 1 6e10 0.23", "fix hold all setforce 0 0 0", "fix wall all ehd/wall zplane 0 NULL 6e10 0.23",
+        "variable l atom d_liquid", "compute lsum all reduce sum v_l", "timestep 1e-5",
+        "thermo_style custom step c_lsum f_wall[2]", "run 10",
+        f'print "$(c_lsum:%.17g) $(f_wall[2]:%.17g)" file {out}', "thermo_style custom step c_lsum", "unfix wall",
+        "run 10", f'print "$(c_lsum:%.17g) 0" append {out}'])
+    done = lmp_tests._run_lmp(deck + "\n", tmp_path)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    (free0, held0), (free1, _) = np.loadtxt(out)
+    assert held0 == 0.5 * LIQ and free0 == 0.5 * LIQ
+    assert free1 == LIQ
+
+
 @pytest.mark.parametrize(("setup", "says"), [
     ([*lmp_tests.BOX, "pair_style ehd/wet 0.01 2e-5 bridge yes"], "bridge yes needs surface_tension"),
     ([*lmp_tests.BOX, "pair_style ehd/wet 0.01 2e-5 bridge yes surface_tension 0.07 contact_angle 95"],

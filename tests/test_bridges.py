@@ -289,6 +289,31 @@ def test_unfix_of_a_wet_wall_gives_its_bridges_liquid_back(tmp_path):
     assert free1 == LIQ
 
 
+@pytest.mark.parametrize("ranks", [1, 2])
+def test_another_pair_style_gives_the_bridges_liquid_back(tmp_path, ranks):
+    """Two beads 5e-7 m apart along x (on two ranks: one on each) form a bridge; replacing pair_style ehd/wet
+    gives each bead its half back (no liquid lost with the contacts' records)."""
+    out = tmp_path / "free.txt"
+    deck = "\n".join([
+        "units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
+        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box",
+        f"create_atoms 1 single {-(R + 2.5e-7)!r} 0 0", f"create_atoms 1 single {R + 2.5e-7!r} 0 0",
+        f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
+        "fix liq all property/atom d_liquid", f"set type 1 d_liquid {LIQ!r}", "comm_modify vel yes",
+        f"neighbor {1e-2 * R} bin", f"pair_style ehd/wet 1e-3 1e-7 bridge yes surface_tension {GAMMA}",
+        "pair_coeff 1 1 6e10 0.23", "fix hold all setforce 0 0 0", "compute br all pair ehd/wet",
+        "variable l atom d_liquid", "compute lsum all reduce sum v_l", "timestep 1e-5",
+        "thermo_style custom step c_lsum c_br[2]", "run 10",
+        f'print "$(c_lsum:%.17g) $(c_br[2]:%.17g)" file {out}', "thermo_style custom step c_lsum",
+        "uncompute br", "pair_style zero 0.002", "pair_coeff * *", "run 10",
+        f'print "$(c_lsum:%.17g) 0" append {out}'])
+    done = lmp_tests._run_lmp(deck + "\n", tmp_path, ranks=ranks)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    (free0, held0), (free1, _) = np.loadtxt(out)
+    assert held0 > 0.0 and abs(free0 + held0 - 2 * LIQ) <= 4e-16 * LIQ
+    assert abs(free1 - 2 * LIQ) <= 4e-16 * LIQ
+
+
 @pytest.mark.parametrize(("setup", "says"), [
     ([*lmp_tests.BOX, "pair_style ehd/wet 0.01 2e-5 bridge yes"], "bridge yes needs surface_tension"),
     ([*lmp_tests.BOX, "pair_style ehd/wet 0.01 2e-5 bridge yes surface_tension 0.07 contact_angle 95"],

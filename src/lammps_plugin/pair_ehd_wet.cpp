@@ -65,7 +65,18 @@ PairEhdWet::~PairEhdWet()
     memory->destroy(setflag);
     memory->destroy(cutsq);
   }
-  if (contacts_ && modify->get_fix_by_id(FixEhdContacts::ID)) modify->delete_fix(FixEhdContacts::ID);
+  if (!contacts_ || !modify->get_fix_by_id(FixEhdContacts::ID)) return;
+  // another pair style (or clear): the bridges' liquid goes back to their atoms, half to each (B3), before their
+  // records go with the fix (each side of a contact holds it: each atom takes its half)
+  int flag = -1, cols = -1;
+  const int liquid = bridge_ ? atom->find_custom("liquid", flag, cols) : -1;
+  if (liquid >= 0 && flag == 1 && cols == 0)
+    for (int i = 0; i < atom->nlocal; ++i) {
+      const std::vector<double> &c = contacts_->held(i);
+      for (std::size_t k = 0; k < c.size(); k += contacts_->width)
+        atom->dvector[liquid][i] += 0.5 * c[k + 1 + ehd::REC_BRIDGE];
+    }
+  modify->delete_fix(FixEhdContacts::ID);
 }
 
 void PairEhdWet::allocate()

@@ -25,7 +25,7 @@ from ehdcollide.dem import Particles, WetContact, kernel
 from ehdcollide.dem.pairs import LAT, OUT, RIGID, SOLID, PairState
 
 PLUGIN = pathlib.Path(__file__).resolve().parents[1] / "src" / "lammps_plugin"
-SOURCES = ("normal_law.cpp", "law_capi.cpp", "ck_table.cpp")
+SOURCES = ("normal_law.cpp", "law_capi.cpp", "ck_table.cpp", "wet_contact.cpp", "tangential.cpp")
 #: No FMA contraction, no fast-math (the reference has neither); no errno from sqrt, no FP traps (as LLVM assumes;
 #: neither changes a result, both let the compiler keep the law's arithmetic inline: 5-8 % faster).
 FLAGS = ("-O2", "-std=c++17", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-shared", "-fPIC")
@@ -45,7 +45,8 @@ def build(out_dir, extra=()):
 
 
 def load(lib):
-    """``ehd_step_pairs`` of the shim with its argument types (ctypes)."""
+    """The shim (``ehd_step_pairs``, ``ehd_dry_pairs``, ``ehd_step_contacts``, ``ehd_damping_for``) with its argument
+    types (ctypes)."""
     so = ctypes.CDLL(str(lib))
     dp, ip = ctypes.POINTER(ctypes.c_double), ctypes.POINTER(ctypes.c_int64)
     d, i64 = ctypes.c_double, ctypes.c_int64
@@ -56,6 +57,9 @@ def load(lib):
     so.ehd_damping_for.argtypes, so.ehd_damping_for.restype = [d], d
     so.ehd_dry_pairs.argtypes = [dp, i64, ip, ip, dp, dp, dp, dp, dp, d, d, d, dp, ip]
     so.ehd_dry_pairs.restype = None
+    so.ehd_step_contacts.argtypes = [dp, i64, dp, d, d, d, d, d, d, d, d, d, d, d, ctypes.c_int, i64, ctypes.c_int,
+                                     dp, ip]
+    so.ehd_step_contacts.restype = None
     return so
 
 

@@ -1,10 +1,13 @@
 // A C ABI over the normal law for tests and benchmarks (tests/test_law_cxx.py,
 // benchmarks/bench_law_cxx.py): ehd_step_pairs takes the arguments of ehdcollide.dem.kernel.step_pairs
 // and loops over the pairs serially, the reduced inverses of eq. (11) formed as there; ck_auto != 0: ck auto
-// (the compiled table, ck_table.cpp; ck not read).
+// (the compiled table, ck_table.cpp; ck not read). ehd_step_contacts: whole contacts through
+// ehd::step_contact, as the pair style steps them.
 #include <cstdint>
+#include <cstring>
 
 #include "normal_law.h"
+#include "wet_contact.h"
 
 namespace {
 // (1/R*, 1/m*, 1/E*) of the pair (a, b) (eq. 11; b < 0: the wall), as ehdcollide.dem.kernel.reduced_inverses
@@ -55,6 +58,29 @@ void ehd_dry_pairs(double* state, int64_t n, const int64_t* i, const int64_t* j,
         const ehd::NormalResult r = ehd::dry_step(state + p * ehd::NCOL, gap[p], v[p], iR, im, cp, cdamp);
         force[p] = r.force;
         status[p] = r.status;
+    }
+}
+
+// Contacts through ehd::step_contact (the normal law, then the tangential parts: what pair_style ehd/wet does
+// per pair) over one step dt (s), the film on: records n x ehd::RECORD, updated in place; bodies n x BODY: the
+// fields of ehd::Bodies in their order; coeffs: the fields of ehd::TangentialCoeffs, one set for every contact;
+// tangential = 0: normal forces only. status: the normal law's.
+constexpr int BODY = 19;
+static_assert(sizeof(ehd::Bodies) == BODY * sizeof(double), "ehd::Bodies: doubles only");
+static_assert(sizeof(ehd::TangentialCoeffs) == 8 * sizeof(double), "ehd::TangentialCoeffs: doubles only");
+
+void ehd_step_contacts(double* rec, int64_t n, const double* bodies, double dt, double eta, double Sc, double ha,
+                       double hmin, double pcav, double ck, double w, double rtol, double rigid_tol, double cdamp,
+                       int follow, int64_t max_sub, int tangential, const double* coeffs, int64_t* status) {
+    ehd::Settings s{{eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow != 0, static_cast<long>(max_sub)},
+                    {eta, hmin, true},
+                    tangential != 0};
+    ehd::TangentialCoeffs c;
+    std::memcpy(&c, coeffs, sizeof c);
+    for (int64_t p = 0; p < n; ++p) {
+        ehd::Bodies b;
+        std::memcpy(&b, bodies + p * BODY, sizeof b);
+        status[p] = ehd::step_contact(rec + p * ehd::RECORD, b, dt, s, c);
     }
 }
 

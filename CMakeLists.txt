@@ -48,9 +48,11 @@ set_target_properties(ehdplugin PROPERTIES PREFIX "" SUFFIX ".so" CXX_STANDARD 1
 target_include_directories(ehdplugin PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/src/lammps_plugin"
                                              "${LAMMPS_INCLUDE_DIR}" "${MPI_INCLUDE_DIR}")
 # The library's integer sizes; MPICH's default ABI (not MPI_ABI); no fused multiply-add, so that the law
-# computes what its Python reference computes. Symbols (LAMMPS, MPI) resolve from the host process.
+# computes what its Python reference computes; no errno from sqrt and no FP traps (the flags of
+# tests/test_law_cxx.py: neither changes a result, both let the compiler keep sqrt inline). Symbols (LAMMPS,
+# MPI) resolve from the host process.
 target_compile_definitions(ehdplugin PRIVATE LAMMPS_SMALLBIG)
-target_compile_options(ehdplugin PRIVATE -O2 -ffp-contract=off)
+target_compile_options(ehdplugin PRIVATE -O2 -ffp-contract=off -fno-math-errno -fno-trapping-math)
 
 if(DEFINED SKBUILD_PLATLIB_DIR)
   install(TARGETS ehdplugin LIBRARY DESTINATION "${SKBUILD_PLATLIB_DIR}/ehdcollide/plugin")

@@ -310,6 +310,32 @@ def test_cxx_dry_limit_equals_the_python_kernel(shim, e_dry):
         assert (force[touch & (v < 0)] == 0).any()
 
 
+def test_cxx_flags_unresolved_forces_as_the_python_kernel(shim):
+    # UNRESOLVED in the pair step, kernel and C++ alike: a moving film pair whose rigid force at max(gap, min_film)
+    # changes its speed in dt by less than RESOLUTION of itself (the masses, 1e2-1e10 kg, straddle that)
+    rng = np.random.default_rng(5)
+    npart, n, dt = 40, 3000, 1e-7
+    p = Particles(radius=rng.uniform(0.5e-3, 2e-3, npart), E=63e9, nu=0.2, mass=10.0 ** rng.uniform(2, 10, npart))
+    law = WetContact(p, 0.05, 20e-6, wall=dict(E=200e9, nu=0.3))
+    i = rng.integers(0, npart, n)
+    j = np.where(rng.random(n) < 0.25, -1, (i + 1 + rng.integers(0, npart - 1, n)) % npart)
+    gap = rng.uniform(-0.02, 1.1, n) * law.cutoff
+    v = np.where(rng.random(n) < 0.1, 0.0, rng.normal(0.0, 0.1, n))
+    py, cx = law.new_state(n).data, law.new_state(n).data
+    for _ in range(2):  # entering the film (the full step), then on in it (the fast path)
+        force, status, subs = python_step(law, py, i, j, gap, v, dt)
+        f_c, s_c, _ = cxx_step(shim, law, cx, i, j, gap, v, dt)
+        np.testing.assert_array_equal(s_c, status)
+        assert compare(force, f_c)[0] <= RTOL
+        stage = status & kernel.STAGE_MASK
+        film = np.isin(stage, (kernel.FILM_APPROACH, kernel.FILM_REBOUND, kernel.SUCTION)) & (v != 0.0)
+        R, m, _ = law.reduced(i, j)
+        lost = 6.0 * math.pi * law.eta * R * R / np.maximum(gap, law.min_film) * dt < kernel.RESOLUTION * m
+        np.testing.assert_array_equal((status & kernel.UNRESOLVED) != 0, film & lost)
+        assert (film & lost).sum() > 100 and (film & ~lost).sum() > 100 and (~film & lost).any()
+        gap = gap - v * dt
+
+
 def test_ck_table_cpp_is_the_calibration():
     # the C++ law's ck auto table is what tools/gen_ck_table.py writes from the JSON (the numbers exact)
     import importlib.util

@@ -196,6 +196,17 @@ EHD_INLINE NormalResult keep_film(double* row, int phase, double gap, double S0,
     return {(v - V) / (im * dt), phase == LAT ? FILM_APPROACH : SUCTION, 1};
 }
 
+// kernel._unresolved: UNRESOLVED for a moving film pair whose force dt cannot resolve (normal_law.h), the test
+// multiplied out by 1/R*^2, 1/m* and S; else 0.
+EHD_INLINE long unresolved(long status, double gap, double v, double dt, double iR, double im, double eta,
+                           double hmin) {
+    long stage = status & STAGE_MASK;
+    if ((stage == FILM_APPROACH || stage == FILM_REBOUND || stage == SUCTION) && v != 0.0 &&
+        6.0 * PI * eta * dt * im < RESOLUTION * (iR * iR) * pmax(gap, hmin))
+        return UNRESOLVED;
+    return 0;
+}
+
 // kernel._full_step: the pair step of a pair that does not take the fast path.
 EHD_NOINLINE NormalResult full_step(double* row, double gap, double v, double dt, double R, double m, double E,
                                     const NormalParams& p) {
@@ -416,9 +427,15 @@ NormalResult pair_step(double row[NCOL], double gap, double v, double dt, double
         double S = row[1] - A + shift;
         Fast f = fast_step(phase, S, A, v, dt, iR, im, cp, p.eta, p.Sc, p.ha, ck, p.w, v0, row[4], p.pcav, p.rtol,
                            p.rigid_tol, p.follow, shift);
-        if (f.ok) return keep_film(row, phase, gap, S, f.S, f.A, f.V, v, dt, im, v0, row[4], row[5], row[6]);
+        if (f.ok) {
+            NormalResult r = keep_film(row, phase, gap, S, f.S, f.A, f.V, v, dt, im, v0, row[4], row[5], row[6]);
+            r.status |= unresolved(r.status, gap, v, dt, iR, im, p.eta, p.hmin);
+            return r;
+        }
     }
-    return full_step(row, gap, v, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, p);
+    NormalResult r = full_step(row, gap, v, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, p);
+    r.status |= unresolved(r.status, gap, v, dt, iR, im, p.eta, p.hmin);
+    return r;
 }
 
 double damping_for(double e_dry) {

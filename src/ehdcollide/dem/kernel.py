@@ -37,6 +37,13 @@ STAGE_MASK = 0xFF
 #: Status flags (bits of :mod:`ehdcollide.core.outcome`).
 SUBSTEP_LIMIT = outcome.FAILED_STEP_LIMIT
 NONFINITE = outcome.FAILED_NONFINITE
+#: A film pair's force is flagged :data:`UNRESOLVED` when the rigid force of eq. (7) at its gap,
+#: ``6 pi eta R*^2 |v| / S``, gives in a step a velocity change below this fraction of ``|v|``.
+RESOLUTION = 1e-12
+#: Status flag (beyond the stage byte and the failure bits): the film force is beyond the step's
+#: resolution (:data:`RESOLUTION`; e.g. a mass of 1e300 kg): the velocity change it would give is
+#: lost to rounding, and the force returned may be 0. Not a failure: it changes no DEM motion.
+UNRESOLVED = 1 << 16
 STAGES = {OUT_OF_RANGE: "out of range", FILM_APPROACH: "film, approach", FILM_REBOUND: "film, rebound",
           SUCTION: "suction (rigid film, separating)", SOLID_CONTACT: "solid contact"}
 
@@ -228,6 +235,18 @@ def _separation(phase, h, A, ha):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _unresolved(status, gap, v, dt, iR, im, eta, hmin):
+    """:data:`UNRESOLVED` for a pair in the film at the end of the step (``status``), moving (``v != 0``), whose
+    rigid force at ``S = max(gap, hmin)`` (eq. 7) cannot change its speed in ``dt``:
+    ``6 pi eta R*^2/S dt < RESOLUTION m*``, multiplied out by ``1/R*^2``, ``1/m*`` and ``S``; else 0."""
+    stage = status & STAGE_MASK
+    if (stage == FILM_APPROACH or stage == FILM_REBOUND or stage == SUCTION) and v != 0.0 and (
+            6.0 * math.pi * eta * dt * im < RESOLUTION * (iR * iR) * max(gap, hmin)):
+        return UNRESOLVED
+    return 0
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def pair_step(row, gap, v, dt, iR, im, cp, eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow,
               max_sub, lnS, lnE, table):
     """One pair over one DEM step (SI); updates its state ``row`` (:mod:`ehdcollide.dem.pairs`) in place.
@@ -412,13 +431,15 @@ def reduced_inverses(a, b, inv_R, inv_m, comp, wall_inv_m, wall_comp):
 def step_pairs(data, i, j, gap, v, dt, inv_R, inv_m, comp, wall_inv_m, wall_comp,
                 eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub, lnS, lnE, table, force,
                 status, subs):
-    """All pairs of one DEM step: the reduced quantities (eq. 11) and `pair_step` (``lnS, lnE, table``: its
-    ``ck = "auto"``, empty for none)."""
+    """All pairs of one DEM step: the reduced quantities (eq. 11), `pair_step` (``lnS, lnE, table``: its
+    ``ck = "auto"``, empty for none) and :func:`_unresolved` of its status. (The flag here, not in `pair_step`:
+    there, in its inlined body, it doubled the kernel's time on a set of fast-path pairs; measured.)"""
     for p in prange(data.shape[0]):
         iR, im, cp = reduced_inverses(i[p], j[p], inv_R, inv_m, comp, wall_inv_m, wall_comp)
-        force[p], status[p], subs[p] = pair_step(
+        force[p], s, subs[p] = pair_step(
             data[p], gap[p], v[p], dt, iR, im, cp,
             eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub, lnS, lnE, table)
+        status[p] = s | _unresolved(s, gap[p], v[p], dt, iR, im, eta, hmin)
 
 
 #: :func:`step_pairs` compiled parallel (``prange`` over the pairs) and serial.

@@ -66,11 +66,13 @@ from ehdcollide.dem.kernel import (
     FILM_REBOUND,
     NONFINITE,
     OUT_OF_RANGE,
+    RESOLUTION,
     SOLID_CONTACT,
     STAGE_MASK,
     STAGES,
     SUBSTEP_LIMIT,
     SUCTION,
+    UNRESOLVED,
     dry_serial,
     step_parallel,
     step_serial,
@@ -104,13 +106,6 @@ E_DRY_MIN = 1e-6
 #: status SUCTION. Both bounds leave a margin of 1e10 or more.
 V_MIN = 1e-100
 V_MAX = 1e40
-#: A film pair's force is flagged :data:`UNRESOLVED` when the rigid force of eq. (7) at its gap,
-#: ``6 pi eta R*^2 |v| / S``, gives in a step a velocity change below this fraction of ``|v|``.
-RESOLUTION = 1e-12
-#: Status flag (beyond the stage byte and the failure bits): the film force is beyond the step's
-#: resolution (:data:`RESOLUTION`; e.g. a mass of 1e300 kg): the velocity change it would give is
-#: lost to rounding, and the force returned may be 0. Not a failure: it changes no DEM motion.
-UNRESOLVED = 1 << 16
 #: Fewer pairs than this are stepped on the calling thread: waking the thread
 #: pool costs more than they do (tens of ms on a loaded machine).
 PARALLEL_FROM = 256
@@ -376,17 +371,6 @@ class WetContact:
             raise InputError(f"v: pair {k} moves at {v[k]:g} m/s, outside the speeds the law represents "
                              f"({V_MIN:g} to {V_MAX:g} m/s, or 0 at rest)")
 
-    def _unresolved(self, i, j, gap, v, dt, status):
-        """:data:`UNRESOLVED` for the film pairs whose force ``dt`` cannot resolve (see :data:`RESOLUTION`)."""
-        stage = status & STAGE_MASK
-        k = np.flatnonzero(((stage == FILM_APPROACH) | (stage == FILM_REBOUND) | (stage == SUCTION)) & (v != 0.0))
-        flags = np.zeros_like(status)
-        if k.size:
-            R, m, _ = self._reduced(i[k], j[k])
-            lost = 6.0 * math.pi * self.eta * R * R / np.maximum(gap[k], self.min_film) * dt < RESOLUTION * m
-            flags[k[lost]] = UNRESOLVED
-        return flags
-
     def impact_numbers(self, i, j, v):
         """``(St, eps)`` of eqs. (28, 29) for pairs meeting at speed ``v`` (m/s), ``S0 = cutoff``."""
         R, m, E = self.reduced(i, j)
@@ -438,7 +422,6 @@ class WetContact:
         kernel(state.data, i, j, gap, v, dt, p.inv_radius, p.inv_mass, p.compliance, w_im, w_cp,
                self.eta, self.cutoff, self.roughness, self.min_film, pcav, ck, self.ramp, self.rtol,
                self.rigid_tol, self.damping, self.follow_gap, self.max_substeps, lnS, lnE, table, force, status, subs)
-        status |= self._unresolved(i, j, gap, v, dt, status)
         return (force, status, subs) if substeps else (force, status)
 
     def new_history(self, n):

@@ -39,79 +39,53 @@ double hurwitz_zeta3(double q) {
                                                                                               5.0 / 12.0)))))));
 }
 
+// hurwitz_zeta3 of the q of the last call, kept: the pairs of a packing share few radii ratios (one when
+// monodisperse), and the same q gives the same value, so this changes no bit of the result
+double hurwitz_zeta3_kept(double q) {
+    thread_local double last_q = -1.0, last_z = 0.0;
+    if (q != last_q) {
+        last_z = hurwitz_zeta3(q);
+        last_q = q;
+    }
+    return last_z;
+}
+
 struct Resist {
     double A, B, C, K, li, lj;
 };
 
-// What resistances() computes from the radii and the viscosity alone, each product grouped as there (the
-// h-independent factor first), so that the resistances from it are bit for bit those computed afresh.
-struct Geometry {
-    double eta = -1.0, ri = -1.0, rj = -1.0;  // the key
-    bool wall{};
-    double isum{}, Rs{}, A0{}, B{}, C0{}, stretch0{}, li0{}, lj0{}, a_s{}, ys2{}, ysz3{}, K0{};
-};
-
-Geometry geometry(double eta, double ri, double rj) {
-    Geometry g;
-    g.eta = eta;
-    g.ri = ri;
-    g.rj = rj;
-    g.wall = rj <= 0.0;
-    g.isum = g.wall ? 0.0 : 1.0 / (ri + rj);
-    double x = ri * g.isum;
-    g.Rs = ri * (1.0 - x);
+Resist resistances(double eta, double h, double ri, double rj) {
+    bool wall = rj <= 0.0;
+    double isum = wall ? 0.0 : 1.0 / (ri + rj);
+    double x = ri * isum;
+    double Rs = ri * (1.0 - x);
+    double L = std::max(0.0, std::log(Rs / h));
     double p = 3.0 * x * x - 3.0 * x + 2.0;
     double ip = 1.0 / p;
-    g.A0 = 6.0 * PI * eta * g.Rs * (4.0 / 15.0) * p;
-    g.B = 6.0 * PI * eta * g.Rs * g.Rs * B0 * (1.0 - 2.0 * x);
-    g.C0 = PI * eta * ri * ri * ri * (1.0 - x) * (16.0 / 5.0 - 0.4 * (1.0 + 3.0 * x) * (1.0 + 3.0 * x) * ip);
-    g.stretch0 = 0.5 * ip;
-    g.li0 = ri * (1.0 + 3.0 * x);
-    g.lj0 = rj * (4.0 - 3.0 * x);
-    double xs = std::min(x, 1.0 - x);
-    g.a_s = (g.wall || ri <= rj) ? ri : rj;
-    double ys = 1.0 - xs;
-    double z3 = g.wall ? ZETA3 : hurwitz_zeta3(ys);
-    g.ys2 = ys * ys;
-    g.ysz3 = ys * z3;
-    g.K0 = 8.0 * PI * eta * g.a_s * g.a_s * g.a_s;
-    return g;
-}
-
-// The geometry of the last call's radii, kept (per thread): the pairs of a packing share few radii (one pair of
-// radii when monodisperse), and the same radii give the same factors.
-const Geometry& geometry_kept(double eta, double ri, double rj) {
-    thread_local Geometry last;
-    if (ri != last.ri || rj != last.rj || eta != last.eta) last = geometry(eta, ri, rj);
-    return last;
-}
-
-Resist resistances(double eta, double h, double ri, double rj) {
-    const Geometry& g = geometry_kept(eta, ri, rj);
-    double L = std::max(0.0, std::log(g.Rs / h));
     Resist r;
-    r.A = g.A0 * (L + KA);
-    r.B = g.B;
-    r.C = g.C0 * (L + KC);
-    double stretch = g.stretch0 * (1.0 + h * g.isum);
-    r.li = g.li0 * stretch;
-    r.lj = g.wall ? 0.0 : g.lj0 * stretch;
-    r.K = g.K0 * std::max(0.0, g.ys2 * (g.ysz3 - 0.5 * h / g.a_s * L));
+    r.A = 6.0 * PI * eta * Rs * (4.0 / 15.0) * p * (L + KA);
+    r.B = 6.0 * PI * eta * Rs * Rs * B0 * (1.0 - 2.0 * x);
+    r.C = PI * eta * ri * ri * ri * (1.0 - x) * (16.0 / 5.0 - 0.4 * (1.0 + 3.0 * x) * (1.0 + 3.0 * x) * ip) * (L + KC);
+    double stretch = 0.5 * ip * (1.0 + h * isum);
+    r.li = ri * (1.0 + 3.0 * x) * stretch;
+    r.lj = 0.0;
+    if (!wall) r.lj = rj * (4.0 - 3.0 * x) * stretch;
+    double xs = std::min(x, 1.0 - x);
+    double a_s = (wall || ri <= rj) ? ri : rj;
+    double ys = 1.0 - xs;
+    double z3 = wall ? ZETA3 : hurwitz_zeta3_kept(ys);
+    r.K = 8.0 * PI * eta * a_s * a_s * a_s * std::max(0.0, ys * ys * (ys * z3 - 0.5 * h / a_s * L));
     return r;
 }
 
 void add_lubrication(double eta, double h, const TangentialPair& p, TangentialOut& out) {
+    Resist R = resistances(eta, h, p.ri, p.rj);
     bool wall = p.rj <= 0.0;
     const double* n = p.n;
     const double* v = p.v;
     const double* wi = p.wi;
     const double* wj = p.wj;
     double vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2];
-    double s0 = v[0] - vn * n[0], s1 = v[1] - vn * n[1], s2 = v[2] - vn * n[2];  // the sliding velocity
-    if (s0 == 0.0 && s1 == 0.0 && s2 == 0.0 && wi[0] == 0.0 && wi[1] == 0.0 && wi[2] == 0.0 &&
-        (wall || (wj[0] == 0.0 && wj[1] == 0.0 && wj[2] == 0.0)))
-        return;  // neither sliding nor spinning: every term below is zero
-    Resist R = resistances(eta, h, p.ri, p.rj);
     double m0 = R.li * wi[0];
     double m1 = R.li * wi[1];
     double m2 = R.li * wi[2];
@@ -125,9 +99,9 @@ void add_lubrication(double eta, double h, const TangentialPair& p, TangentialOu
         r2 -= wj[2];
     }
     V3 c = cross(m0, m1, m2, n[0], n[1], n[2]);
-    double w0 = s0 + c.x;
-    double w1 = s1 + c.y;
-    double w2 = s2 + c.z;
+    double w0 = v[0] - vn * n[0] + c.x;
+    double w1 = v[1] - vn * n[1] + c.y;
+    double w2 = v[2] - vn * n[2] + c.z;
     V3 q = cross(r0, r1, r2, n[0], n[1], n[2]);
     double g0 = R.A * w0 + R.B * q.x, g1 = R.A * w1 + R.B * q.y, g2 = R.A * w2 + R.B * q.z;
     double e0 = R.B * w0 + R.C * q.x, e1 = R.B * w1 + R.C * q.y, e2 = R.B * w2 + R.C * q.z;

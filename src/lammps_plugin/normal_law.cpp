@@ -196,15 +196,10 @@ EHD_INLINE NormalResult keep_film(double* row, int phase, double gap, double S0,
     return {(v - V) / (im * dt), phase == LAT ? FILM_APPROACH : SUCTION, 1};
 }
 
-// kernel._unresolved: UNRESOLVED for a moving film pair whose force dt cannot resolve (normal_law.h), the test
-// multiplied out by 1/R*^2, 1/m* and S; else 0.
-EHD_INLINE long unresolved(long status, double gap, double v, double dt, double iR, double im, double eta,
-                           double hmin) {
+// Whether a status is a film stage (at the end of the step), where kernel._unresolved may flag UNRESOLVED.
+EHD_INLINE bool in_film(long status) {
     long stage = status & STAGE_MASK;
-    if ((stage == FILM_APPROACH || stage == FILM_REBOUND || stage == SUCTION) && v != 0.0 &&
-        6.0 * PI * eta * dt * im < RESOLUTION * (iR * iR) * pmax(gap, hmin))
-        return UNRESOLVED;
-    return 0;
+    return stage == FILM_APPROACH || stage == FILM_REBOUND || stage == SUCTION;
 }
 
 // kernel._full_step: the pair step of a pair that does not take the fast path.
@@ -419,6 +414,10 @@ NormalResult pair_step(double row[NCOL], double gap, double v, double dt, double
         row[2] = 0.0;
         return {0.0, OUT_OF_RANGE, 0};
     }
+    // kernel._unresolved's test (normal_law.h), multiplied out by 1/R*^2, 1/m* and S, taken before the step: one
+    // flag kept through it, not its six numbers (measured: 4 % of the fast path's time the other way)
+    const long lost =
+        v != 0.0 && 6.0 * PI * p.eta * dt * im < RESOLUTION * (iR * iR) * pmax(gap, p.hmin) ? UNRESOLVED : 0;
     double ck = p.ck, cs = 1.0;
     if (p.ck_auto && phase != OUT) closure(1.0 / im, row[3], p.eta, 1.0 / iR, 1.0 / cp, p.Sc, p, ck, cs);
     if (phase == RIGID || (phase == LAT && cs == 1.0)) {  // the fast path (its LAT manifold has cs = 1)
@@ -429,12 +428,12 @@ NormalResult pair_step(double row[NCOL], double gap, double v, double dt, double
                            p.rigid_tol, p.follow, shift);
         if (f.ok) {
             NormalResult r = keep_film(row, phase, gap, S, f.S, f.A, f.V, v, dt, im, v0, row[4], row[5], row[6]);
-            r.status |= unresolved(r.status, gap, v, dt, iR, im, p.eta, p.hmin);
+            r.status |= lost;  // (a film stage)
             return r;
         }
     }
     NormalResult r = full_step(row, gap, v, dt, 1.0 / iR, 1.0 / im, 1.0 / cp, p);
-    r.status |= unresolved(r.status, gap, v, dt, iR, im, p.eta, p.hmin);
+    if (in_film(r.status)) r.status |= lost;
     return r;
 }
 

@@ -432,8 +432,8 @@ def step_pairs(data, i, j, gap, v, dt, inv_R, inv_m, comp, wall_inv_m, wall_comp
                 eta, Sc, ha, hmin, pcav, ck, w, rtol, rigid_tol, cdamp, follow, max_sub, lnS, lnE, table, force,
                 status, subs):
     """All pairs of one DEM step: the reduced quantities (eq. 11), `pair_step` (``lnS, lnE, table``: its
-    ``ck = "auto"``, empty for none) and :func:`_unresolved` of its status. (The flag here, not in `pair_step`:
-    there, in its inlined body, it doubled the kernel's time on a set of fast-path pairs; measured.)"""
+    ``ck = "auto"``, empty for none) and :func:`_unresolved` of its status (the C++ ``ehd::pair_step`` flags it
+    itself)."""
     for p in prange(data.shape[0]):
         iR, im, cp = reduced_inverses(i[p], j[p], inv_R, inv_m, comp, wall_inv_m, wall_comp)
         force[p], s, subs[p] = pair_step(

@@ -148,6 +148,25 @@ def test_an_error_stops_every_rank(tmp_path):
     assert len(lines) == 1 and "Pair ehd/wet: atom 1 has a position, velocity" in lines[0], lines
 
 
+def test_an_unresolved_film_force_warns_once_a_run(tmp_path):
+    """Two beads of 1e200 kg each approaching in the film: the film force's velocity change is below
+    RESOLUTION of the speed (kernel.UNRESOLVED): the run goes on, with one warning naming the pair; an
+    ordinary pair (density 2500) gives none."""
+    def deck(density):
+        return "\n".join([
+            *BOX[:2], "atom_modify map array", "region b block 0 0.01 0 0.01 0 0.01", "create_box 1 b",
+            "create_atoms 1 single 0.005 0.005 0.004", "create_atoms 1 single 0.005 0.005 0.005011",
+            "set type 1 diameter 1e-3", f"set type 1 density {density}", "velocity all set 0 0 0",
+            "set atom 1 vz 0.01", "comm_modify vel yes", "fix nve all nve/sphere", "timestep 1e-7",
+            "pair_style ehd/wet 0.01 2e-5", "pair_coeff * * 6e10 0.23", "run 20"]) + "\n"
+    heavy = _run_lmp(deck(1e200 / (4 / 3 * math.pi * 0.5e-3**3)), tmp_path)
+    assert heavy.returncode == 0, heavy.stdout[-2000:]
+    warned = [ln for ln in heavy.stdout.splitlines() if ln.startswith("WARNING: Pair ehd/wet: the film force")]
+    assert len(warned) == 1 and "atoms 1 and 2" in warned[0], heavy.stdout[-2000:]
+    light = _run_lmp(deck(2500), tmp_path)
+    assert light.returncode == 0 and "WARNING: Pair ehd/wet" not in light.stdout
+
+
 # -- two bodies against collide -----------------------------------------------------------------------------
 
 def _hertz_time(m, R, E, v):

@@ -242,6 +242,7 @@ void PairEhdWet::init_style()
   if (comm->ghost_velocity == 0)
     error->all(FLERR, "Pair ehd/wet needs the velocities of ghost atoms: add comm_modify vel yes");
   neighbor->add_request(this, NeighConst::REQ_NEWTON_OFF);
+  warned_unresolved_ = false;
 
   // the largest radius of each type here and on every rank: the types' cut-offs, R_i + R_j + S_c
   std::vector<double> mine(atom->ntypes + 1, 0.0);
@@ -303,8 +304,8 @@ void PairEhdWet::compute(int eflag, int vflag)
   const double dt = update->dt;
   // the lowest tag of an atom that is not finite, the lowest failed pair, (negated) the most doubles an atom
   // can hold (fix ehd/contacts's bound), the lowest tag of an atom larger than the cut-offs took its type's atoms
-  // at init
-  bigint bad[4] = {NONE, NONE, 0, NONE};
+  // at init, the lowest pair whose film force the step cannot resolve (UNRESOLVED)
+  bigint bad[5] = {NONE, NONE, 0, NONE, NONE};
   check_atoms(bad[0], bad[3]);
   bigint too_long = NONE;
   double *liquid = begin_bridges(too_long);    // bridge yes: the atoms' liquid (else nullptr)
@@ -364,6 +365,8 @@ void PairEhdWet::compute(int eflag, int vflag)
         const long status = ehd::step_contact(rec, p, dt, settings_, tc_[type[a]][type[b]]);
         if (status & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE))
           bad[1] = std::min(bad[1], (static_cast<bigint>(tag[a]) << 32) | static_cast<bigint>(tag[b]));
+        if (status & ehd::UNRESOLVED)
+          bad[4] = std::min(bad[4], (static_cast<bigint>(tag[a]) << 32) | static_cast<bigint>(tag[b]));
         if (liquid) step_bridge(rec, p, a, b, liquid, too_long);
       }
       in_use[k] = ehd::worth_keeping(rec);
@@ -392,7 +395,7 @@ void PairEhdWet::compute(int eflag, int vflag)
     }
   }
   bad[2] = -static_cast<bigint>(contacts_->table_bound());
-  MPI_Allreduce(MPI_IN_PLACE, bad, 4, MPI_LMP_BIGINT, MPI_MIN, world);
+  MPI_Allreduce(MPI_IN_PLACE, bad, 5, MPI_LMP_BIGINT, MPI_MIN, world);
   contacts_->note_largest(static_cast<std::size_t>(-bad[2]));
   finish_bridges(too_long);
   if (bad[0] != NONE)
@@ -406,6 +409,12 @@ void PairEhdWet::compute(int eflag, int vflag)
     error->all(FLERR, "Pair ehd/wet: the law could not step the pair of atoms {} and {} over the timestep "
                       "(sub-step limit or a state that is not finite): use a shorter timestep",
                bad[1] >> 32, bad[1] & 0xFFFFFFFF);
+  if (bad[4] != NONE && !warned_unresolved_ && comm->me == 0)    // once a run: not a failure, a caveat
+    error->warning(FLERR, "Pair ehd/wet: the film force between atoms {} and {} (and perhaps others) changes their "
+                          "velocity by less than {:g} of itself in a step: lost to rounding, it may be given as 0 "
+                          "(masses far beyond the film's resistance, or a timestep far too short)",
+                   bad[4] >> 32, bad[4] & 0xFFFFFFFF, ehd::RESOLUTION);
+  if (bad[4] != NONE) warned_unresolved_ = true;
 }
 
 double PairEhdWet::single(int i, int j, int, int, double, double, double, double &fforce)

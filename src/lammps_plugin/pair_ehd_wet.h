@@ -66,6 +66,7 @@ class PairEhdWet : public Pair {
   std::vector<ehd::TangentialCoeffs> given_;              // per type, from pair_coeff I I
   std::vector<std::vector<ehd::TangentialCoeffs>> tc_;   // per type pair
   std::vector<double> maxrad_;               // per type: the largest radius (m), at init
+  bool warned_unresolved_ = false;           // this run has warned of an UNRESOLVED film force
   class FixEhdContacts *contacts_ = nullptr;
 
   // liquid bridges (bridge yes): their law, d_liquid's index, its values at the start of the step (owned and

@@ -19,7 +19,8 @@ from ehdcollide import capillary_force
 from ehdcollide.dem import bridge
 
 PLUGIN_SRC = Path(__file__).resolve().parents[1] / "src" / "lammps_plugin"
-FLAGS = ("-O2", "-std=c++17", "-ffp-contract=off", "-shared", "-fPIC")  # the plugin's (CMakeLists.txt)
+FLAGS = ("-O2", "-std=c++17", "-ffp-contract=off", "-fno-math-errno", "-fno-trapping-math", "-shared",
+         "-fPIC")  # the plugin's (CMakeLists.txt)
 GAMMA = 0.072  # water, N/m
 
 

@@ -325,10 +325,8 @@ void PairEhdWet::compute(int eflag, int vflag)
       const int a = i_first ? i : j, b = i_first ? j : i;
       const bool old = in_use[k] != 0;
       if (replay && !old) continue;
-      // the range of the film, or of two liquid layers that touch (B1, bridge.h)
-      const double range = liquid ? std::max(cutoff_, ehd::layer_thickness(liquid0_[a], radius[a]) +
-                                                          ehd::layer_thickness(liquid0_[b], radius[b]))
-                                  : cutoff_;
+      // a new contact's range: the film's, or that of two liquid layers that touch (B1, bridge.h)
+      const double range = old ? 0.0 : liquid ? std::max(cutoff_, layer0_[a] + layer0_[b]) : cutoff_;
       const double dx[3] = {x[b][0] - x[a][0], x[b][1] - x[a][1], x[b][2] - x[a][2]};
       const double rsq = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
       if (!old) {    // out of range and staying out, whatever the direction of the relative velocity

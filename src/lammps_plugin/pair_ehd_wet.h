@@ -74,7 +74,7 @@ class PairEhdWet : public Pair {
   bool bridge_ = false;
   ehd::BridgeParams bridge_params_{0.0, 0.0};
   int liquid_ = -1;
-  std::vector<double> liquid0_;
+  std::vector<double> liquid0_, layer0_;    // and the layers they make (B1), owned and ghost atoms
   double bridge_reach_ = 0.0;
   double bridge_vector_[2] = {0.0, 0.0};
   void init_bridges();

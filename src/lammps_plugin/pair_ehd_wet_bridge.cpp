@@ -46,9 +46,10 @@ double *PairEhdWet::begin_bridges(bigint &too_long)
   comm->forward_comm(this);
   const int nall = atom->nlocal + atom->nghost;
   liquid0_.assign(l, l + nall);
+  layer0_.resize(nall);
+  for (int i = 0; i < nall; ++i) layer0_[i] = ehd::layer_thickness(l[i], atom->radius[i]);
   for (int i = 0; i < atom->nlocal; ++i)
-    if (2.0 * ehd::layer_thickness(l[i], atom->radius[i]) > bridge_reach_)
-      too_long = std::min<bigint>(too_long, atom->tag[i]);
+    if (2.0 * layer0_[i] > bridge_reach_) too_long = std::min<bigint>(too_long, atom->tag[i]);
   return l;
 }
 

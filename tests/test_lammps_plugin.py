@@ -23,7 +23,6 @@ from ehdcollide.io.params import fluid, material
 from plugin_guard import require_plugin
 
 PLUGIN = require_plugin()
-import lammps as lammps_module  # noqa: E402 (loaded after the MPI library)
 
 BIN = Path(sys.executable).parent
 GLASS = material("glass")
@@ -84,14 +83,18 @@ def test_plugin_load_with_the_printed_path(tmp_path):
     printed = subprocess.run([sys.executable, "-m", "ehdcollide.cli", "lammps", "plugin-path"], capture_output=True,
                              text=True, env=_lmp_env(), timeout=60)
     assert printed.returncode == 0 and Path(printed.stdout.strip()) == PLUGIN
-    os.environ.pop("LAMMPS_PLUGIN_PATH", None)
-    lmp = lammps_module.lammps(cmdargs=QUIET)
-    try:
-        assert not lmp.has_style("pair", "ehd/wet")
-        lmp.command(f"plugin load {printed.stdout.strip()}")
-        assert lmp.has_style("pair", "ehd/wet") and lmp.has_style("fix", "ehd/wall")
-    finally:
-        lmp.close()
+    # in a fresh process: a plugin loaded once stays known to every later LAMMPS instance of a process
+    check = ("import lammps\n"
+             f"lmp = lammps.lammps(cmdargs={QUIET!r})\n"
+             "before = lmp.has_style('pair', 'ehd/wet')\n"
+             f"lmp.command('plugin load {printed.stdout.strip()}')\n"
+             "print(before, lmp.has_style('pair', 'ehd/wet'), lmp.has_style('fix', 'ehd/wall'))\n"
+             "lmp.close()\n")
+    env = _lmp_env()
+    env.pop("LAMMPS_PLUGIN_PATH", None)
+    done = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
+    assert done.stdout.split()[-3:] == ["False", "True", "True"], done.stdout[-2000:]
 
 
 # -- errors: one LAMMPS error line naming what is wrong ------------------------------------------------------

@@ -83,16 +83,16 @@ def test_plugin_load_with_the_printed_path(tmp_path):
     printed = subprocess.run([sys.executable, "-m", "ehdcollide.cli", "lammps", "plugin-path"], capture_output=True,
                              text=True, env=_lmp_env(), timeout=60)
     assert printed.returncode == 0 and Path(printed.stdout.strip()) == PLUGIN
-    # in a fresh process: a plugin loaded once stays known to every later LAMMPS instance of a process
-    check = ("import lammps\n"
+    # in a fresh process (a plugin loaded once stays known to every later LAMMPS instance of a process), and
+    # without the LAMMPS_PLUGIN_PATH that importing lammps sets from the entry points of an installed ehdcollide
+    check = ("import os, lammps\n"
+             "os.environ.pop('LAMMPS_PLUGIN_PATH', None)\n"
              f"lmp = lammps.lammps(cmdargs={QUIET!r})\n"
              "before = lmp.has_style('pair', 'ehd/wet')\n"
              f"lmp.command('plugin load {printed.stdout.strip()}')\n"
              "print(before, lmp.has_style('pair', 'ehd/wet'), lmp.has_style('fix', 'ehd/wall'))\n"
              "lmp.close()\n")
-    env = _lmp_env()
-    env.pop("LAMMPS_PLUGIN_PATH", None)
-    done = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, env=env, timeout=120)
+    done = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True, env=_lmp_env(), timeout=120)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     assert done.stdout.split()[-3:] == ["False", "True", "True"], done.stdout[-2000:]
 

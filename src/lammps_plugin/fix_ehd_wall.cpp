@@ -75,9 +75,8 @@ FixEhdWall::FixEhdWall(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
 FixEhdWall::~FixEhdWall()
 {
   // unfix (or a redefinition): the wall bridges' liquid goes back to their atoms, as when a bridge breaks (B3)
-  int flag = -1, cols = -1;
-  const int liquid = records_ ? atom->find_custom("liquid", flag, cols) : -1;
-  if (liquid >= 0 && flag == 1 && cols == 0)
+  const int liquid = records_ ? PairEhdWet::liquid_index(atom) : -1;
+  if (liquid >= 0)
     for (int i = 0; i < atom->nlocal; ++i)
       for (int s = 0; s < 2; ++s) atom->dvector[liquid][i] += records_[i][s * ehd::RECORD + ehd::REC_BRIDGE];
   atom->delete_callback(id, Atom::GROW);

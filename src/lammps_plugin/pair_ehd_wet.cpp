@@ -37,6 +37,9 @@ ehd::TangentialCoeffs coeffs_of(double E, double nu, double mu, double mu_r, dou
   return c;
 }
 
+// a pair of atoms as one number (tags below 2^31), so that a reduction finds the lowest pair on any rank
+bigint pair_key(tagint a, tagint b) { return (static_cast<bigint>(a) << 32) | static_cast<bigint>(b); }
+
 double positive(const char *what, const char *arg, LAMMPS *lmp)
 {
   const double x = utils::numeric(FLERR, arg, false, lmp);
@@ -68,9 +71,8 @@ PairEhdWet::~PairEhdWet()
   if (!contacts_ || !modify->get_fix_by_id(FixEhdContacts::ID)) return;
   // another pair style (or clear): the bridges' liquid goes back to their atoms, half to each (B3), before their
   // records go with the fix (each side of a contact holds it: each atom takes its half)
-  int flag = -1, cols = -1;
-  const int liquid = bridge_ ? atom->find_custom("liquid", flag, cols) : -1;
-  if (liquid >= 0 && flag == 1 && cols == 0)
+  const int liquid = bridge_ ? liquid_index(atom) : -1;
+  if (liquid >= 0)
     for (int i = 0; i < atom->nlocal; ++i) {
       const std::vector<double> &c = contacts_->held(i);
       for (std::size_t k = 0; k < c.size(); k += contacts_->width)
@@ -362,9 +364,9 @@ void PairEhdWet::compute(int eflag, int vflag)
         p.cp = cp_[type[a]][type[b]];
         const long status = ehd::step_contact(rec, p, dt, settings_, tc_[type[a]][type[b]]);
         if (status & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE))
-          bad[1] = std::min(bad[1], (static_cast<bigint>(tag[a]) << 32) | static_cast<bigint>(tag[b]));
+          bad[1] = std::min(bad[1], pair_key(tag[a], tag[b]));
         if (status & ehd::UNRESOLVED)
-          bad[4] = std::min(bad[4], (static_cast<bigint>(tag[a]) << 32) | static_cast<bigint>(tag[b]));
+          bad[4] = std::min(bad[4], pair_key(tag[a], tag[b]));
         if (liquid) step_bridge(rec, p, a, b, liquid, too_long);
       }
       in_use[k] = ehd::worth_keeping(rec);

@@ -55,6 +55,8 @@ class PairEhdWet : public Pair {
   ehd::TangentialCoeffs wall_coeffs(int t, double E, double nu) const;
   // bridge yes: the atoms' liquid d_liquid (nullptr with bridge no) and the bridges' law
   double *liquid() const;
+  // the index of the per-atom d_liquid in atom->dvector, -1 where the deck has none
+  static int liquid_index(class Atom *atom);
   const ehd::BridgeParams &bridge_params() const { return bridge_params_; }
 
  private:

@@ -15,13 +15,19 @@ using namespace LAMMPS_NS;
 
 double *PairEhdWet::liquid() const { return bridge_ ? atom->dvector[liquid_] : nullptr; }
 
+int PairEhdWet::liquid_index(Atom *atom)
+{
+  int flag = -1, cols = -1;
+  const int k = atom->find_custom("liquid", flag, cols);
+  return flag == 1 && cols == 0 ? k : -1;
+}
+
 void PairEhdWet::init_bridges()
 {
   comm_forward = bridge_ ? 1 : 0;
   if (!bridge_) return;
-  int flag = -1, cols = -1;
-  liquid_ = atom->find_custom("liquid", flag, cols);
-  if (liquid_ < 0 || flag != 1 || cols != 0)
+  liquid_ = liquid_index(atom);
+  if (liquid_ < 0)
     error->all(FLERR, "Pair ehd/wet: bridge yes needs the per-atom liquid volume d_liquid (m^3): "
                       "fix ID all property/atom d_liquid, then set ... d_liquid V");
   // the longest reach of a bridge: rupture (W3) of twice the most liquid an atom or a bridge holds, forming

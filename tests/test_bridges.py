@@ -268,24 +268,33 @@ def test_a_bead_pulled_off_a_wet_wall(tmp_path):
     assert np.abs(free + held - LIQ).max() <= 4e-16 * LIQ and free[-1] == LIQ
 
 
-def test_unfix_of_a_wet_wall_gives_its_bridges_liquid_back(tmp_path):
-    """A bead at 1e-8 m above a dry wall forms a wall bridge (half its liquid); ``unfix`` of the wall gives that
-    half back to the bead (no liquid lost with the fix's records)."""
+def _give_back(tmp_path, atoms, holder, held, after, ranks=1):
+    """Beads (``atoms``: create_atoms lines) with ``LIQ`` each, held still, form their bridges over 10 steps
+    (``holder``: the fix or compute whose thermo keyword ``held`` is the bridges' liquid); then ``after`` and 10
+    steps more. The atoms' free liquid and the bridges' before ``after``, and the free liquid after it."""
     out = tmp_path / "free.txt"
     deck = "\n".join([
         "units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
-        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box",
-        f"create_atoms 1 single 0 0 {R + 1e-8!r}", f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
+        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box", *atoms,
+        f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
         "fix liq all property/atom d_liquid", f"set type 1 d_liquid {LIQ!r}", "comm_modify vel yes",
         f"neighbor {1e-2 * R} bin", f"pair_style ehd/wet 1e-3 1e-7 bridge yes surface_tension {GAMMA}",
-        "pair_coeff 1 1 6e10 0.23", "fix hold all setforce 0 0 0", "fix wall all ehd/wall zplane 0 NULL 6e10 0.23",
+        "pair_coeff 1 1 6e10 0.23", "fix hold all setforce 0 0 0", holder,
         "variable l atom d_liquid", "compute lsum all reduce sum v_l", "timestep 1e-5",
-        "thermo_style custom step c_lsum f_wall[2]", "run 10",
-        f'print "$(c_lsum:%.17g) $(f_wall[2]:%.17g)" file {out}', "thermo_style custom step c_lsum", "unfix wall",
+        f"thermo_style custom step c_lsum {held}", "run 10",
+        f'print "$(c_lsum:%.17g) $({held}:%.17g)" file {out}', "thermo_style custom step c_lsum", *after,
         "run 10", f'print "$(c_lsum:%.17g) 0" append {out}'])
-    done = lmp_tests._run_lmp(deck + "\n", tmp_path)
+    done = lmp_tests._run_lmp(deck + "\n", tmp_path, ranks=ranks)
     assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
     (free0, held0), (free1, _) = np.loadtxt(out)
+    return free0, held0, free1
+
+
+def test_unfix_of_a_wet_wall_gives_its_bridges_liquid_back(tmp_path):
+    """A bead at 1e-8 m above a dry wall forms a wall bridge (half its liquid); ``unfix`` of the wall gives that
+    half back to the bead (no liquid lost with the fix's records)."""
+    free0, held0, free1 = _give_back(tmp_path, [f"create_atoms 1 single 0 0 {R + 1e-8!r}"],
+                                     "fix wall all ehd/wall zplane 0 NULL 6e10 0.23", "f_wall[2]", ["unfix wall"])
     assert held0 == 0.5 * LIQ and free0 == 0.5 * LIQ
     assert free1 == LIQ
 
@@ -294,23 +303,9 @@ def test_unfix_of_a_wet_wall_gives_its_bridges_liquid_back(tmp_path):
 def test_another_pair_style_gives_the_bridges_liquid_back(tmp_path, ranks):
     """Two beads 5e-7 m apart along x (on two ranks: one on each) form a bridge; replacing pair_style ehd/wet
     gives each bead its half back (no liquid lost with the contacts' records)."""
-    out = tmp_path / "free.txt"
-    deck = "\n".join([
-        "units si", "atom_style sphere", "boundary f f f", "atom_modify map array",
-        "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01", "create_box 1 box",
-        f"create_atoms 1 single {-(R + 2.5e-7)!r} 0 0", f"create_atoms 1 single {R + 2.5e-7!r} 0 0",
-        f"set type 1 diameter {2 * R!r}", "set type 1 density 2500",
-        "fix liq all property/atom d_liquid", f"set type 1 d_liquid {LIQ!r}", "comm_modify vel yes",
-        f"neighbor {1e-2 * R} bin", f"pair_style ehd/wet 1e-3 1e-7 bridge yes surface_tension {GAMMA}",
-        "pair_coeff 1 1 6e10 0.23", "fix hold all setforce 0 0 0", "compute br all pair ehd/wet",
-        "variable l atom d_liquid", "compute lsum all reduce sum v_l", "timestep 1e-5",
-        "thermo_style custom step c_lsum c_br[2]", "run 10",
-        f'print "$(c_lsum:%.17g) $(c_br[2]:%.17g)" file {out}', "thermo_style custom step c_lsum",
-        "uncompute br", "pair_style zero 0.002", "pair_coeff * *", "run 10",
-        f'print "$(c_lsum:%.17g) 0" append {out}'])
-    done = lmp_tests._run_lmp(deck + "\n", tmp_path, ranks=ranks)
-    assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-2000:]
-    (free0, held0), (free1, _) = np.loadtxt(out)
+    atoms = [f"create_atoms 1 single {-(R + 2.5e-7)!r} 0 0", f"create_atoms 1 single {R + 2.5e-7!r} 0 0"]
+    free0, held0, free1 = _give_back(tmp_path, atoms, "compute br all pair ehd/wet", "c_br[2]",
+                                     ["uncompute br", "pair_style zero 0.002", "pair_coeff * *"], ranks=ranks)
     assert held0 > 0.0 and abs(free0 + held0 - 2 * LIQ) <= 4e-16 * LIQ
     assert abs(free1 - 2 * LIQ) <= 4e-16 * LIQ
 

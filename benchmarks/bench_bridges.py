@@ -18,10 +18,9 @@ from __future__ import annotations
 import argparse
 import json
 import sys
-import time
 from pathlib import Path
 
-import numpy as np
+from bench_lammps import alternate
 
 from ehdcollide.dem import lammps_plugin
 
@@ -38,31 +37,19 @@ def build(bridge, gamma):
     return lmp
 
 
-def timed(lmp, steps):
-    """Seconds of the step loop of ``run steps`` (set up before, outside the clock)."""
-    lmp.command("run 0 post no")
-    t = time.perf_counter()
-    lmp.command(f"run {steps} pre no post no")
-    return time.perf_counter() - t
-
-
 def measure(warm, chunk, repeat):
     runs = {name: build(*args) for name, args in RUNS.items()}
     try:
         for lmp in runs.values():
             lmp.command(f"run {warm}")
-        seconds = {name: [] for name in runs}
-        for _ in range(repeat):
-            for name, lmp in runs.items():
-                seconds[name].append(timed(lmp, chunk))
+        rate, spread = alternate(runs, chunk, repeat)
         bridges = {name: lmp.extract_compute("br", 0, 1)[0] for name, lmp in runs.items()}
     finally:
         for lmp in runs.values():
             lmp.close()
-    rate = {name: chunk / float(np.median(s)) for name, s in seconds.items()}
     return {
         "steps_per_s": {name: round(r, 1) for name, r in rate.items()},
-        "spread": {name: [round(chunk / x, 1) for x in sorted(s)] for name, s in seconds.items()},
+        "spread": spread,
         "bridges_at_end": bridges,
         "ratio": round(rate["no"] / rate["yes"], 3),
         "ratio_no_pull": round(rate["no"] / rate["yes_no_pull"], 3),

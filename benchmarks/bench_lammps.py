@@ -91,6 +91,17 @@ def timed(lmp, steps):
     return time.perf_counter() - t
 
 
+def alternate(runs, chunk, repeat):
+    """Steps per second of each LAMMPS instance of ``runs`` (name: instance), ``repeat`` timed runs of ``chunk``
+    steps each in turn (so that all see the same load): the medians, and each one's rates sorted."""
+    seconds = {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, lmp in runs.items():
+            seconds[name].append(timed(lmp, chunk))
+    rate = {name: chunk / float(np.median(s)) for name, s in seconds.items()}
+    return rate, {name: [round(chunk / x, 1) for x in sorted(s)] for name, s in seconds.items()}
+
+
 def measure(packing, n, seed, warm, chunk, repeat):
     """Median steps per second of native and ehd, alternating chunks in this process."""
     runs = {}
@@ -99,12 +110,8 @@ def measure(packing, n, seed, warm, chunk, repeat):
         build(lmp, n, GAPS[packing], seed, wet)
         lmp.command(f"run {warm}")
         runs["ehd" if wet else "native"] = lmp
-    seconds = {k: [] for k in runs}
-    for _ in range(repeat):
-        for name, lmp in runs.items():
-            seconds[name].append(timed(lmp, chunk))
-    out = {name: chunk / float(np.median(s)) for name, s in seconds.items()}
-    out["spread"] = {name: [round(chunk / x, 1) for x in sorted(s)] for name, s in seconds.items()}
+    out, spread = alternate(runs, chunk, repeat)
+    out["spread"] = spread
     for lmp in runs.values():
         lmp.close()
     return out

@@ -170,6 +170,24 @@ def test_an_unresolved_film_force_warns_once_a_run(tmp_path):
     assert light.returncode == 0 and "WARNING: Pair ehd/wet" not in light.stdout
 
 
+def test_an_unresolved_wall_film_force_warns_once_a_run(tmp_path):
+    """fix ehd/wall as the pair style: a bead of 1e200 kg approaching the wall in the film warns once a run (two
+    runs: two warnings) naming the atom, and the run goes on; an ordinary bead gives no warning."""
+    def deck(density):
+        return "\n".join([
+            *BOX[:2], "atom_modify map array", "region b block 0 0.01 0 0.01 0 0.01", "create_box 1 b",
+            "create_atoms 1 single 0.005 0.005 0.000505", "set type 1 diameter 1e-3", f"set type 1 density {density}",
+            "velocity all set 0 0 -0.01", "comm_modify vel yes", "fix nve all nve/sphere", "timestep 1e-7",
+            "pair_style ehd/wet 0.01 2e-5", "pair_coeff * * 6e10 0.23", "fix w all ehd/wall zplane 0 NULL 6e10 0.23",
+            "run 20", "run 20"]) + "\n"
+    heavy = _run_lmp(deck(1e200 / (4 / 3 * math.pi * 0.5e-3**3)), tmp_path)
+    assert heavy.returncode == 0, heavy.stdout[-2000:]
+    warned = [ln for ln in heavy.stdout.splitlines() if ln.startswith("WARNING: fix ehd/wall: the film force")]
+    assert len(warned) == 2 and all("atom 1 and the wall" in w for w in warned), heavy.stdout[-2000:]
+    light = _run_lmp(deck(2500), tmp_path)
+    assert light.returncode == 0 and "WARNING: fix ehd/wall" not in light.stdout
+
+
 # -- two bodies against collide -----------------------------------------------------------------------------
 
 def _hertz_time(m, R, E, v):

@@ -2,6 +2,7 @@
 
 #include "atom.h"
 #include "bridge.h"
+#include "comm.h"
 #include "error.h"
 #include "force.h"
 #include "memory.h"
@@ -20,6 +21,7 @@ using namespace FixConst;
 
 namespace {
 constexpr int WIDTH = 2 * ehd::RECORD;    // the records of one atom
+constexpr bigint NONE = std::numeric_limits<bigint>::max();
 }
 
 FixEhdWall::FixEhdWall(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg)
@@ -82,6 +84,7 @@ FixEhdWall::~FixEhdWall()
   atom->delete_callback(id, Atom::GROW);
   atom->delete_callback(id, Atom::RESTART);
   memory->destroy(records_);
+  memory->destroy(kept_);
 }
 
 int FixEhdWall::setmask() { return POST_FORCE; }
@@ -90,6 +93,7 @@ void FixEhdWall::init()
 {
   pair_ = dynamic_cast<PairEhdWet *>(force->pair_match("ehd/wet", 1));
   if (!pair_) error->all(FLERR, "fix ehd/wall needs pair_style ehd/wet (the walls take its fluid and cut-off)");
+  warned_unresolved_ = false;
   std::vector<int> mine(atom->ntypes + 1, 0), all(atom->ntypes + 1, 0);
   for (int i = 0; i < atom->nlocal; ++i)
     if (atom->mask[i] & groupbit) mine[atom->type[i]] = 1;
@@ -118,7 +122,8 @@ void FixEhdWall::post_force(int vflag)
   const double dt = update->dt;
   const ehd::Settings &law = pair_->law();
   const double Sc = law.normal.Sc;
-  bigint bad = -1;
+  // the lowest tag of an atom whose contact the law could not step, and of one whose film force it cannot resolve
+  bigint bad[2] = {NONE, NONE};
   double *liquid = pair_->liquid();    // bridge yes: the atoms' liquid
   bridges_[0] = bridges_[1] = 0.0;
   for (int i = 0; i < atom->nlocal; ++i) {
@@ -126,6 +131,7 @@ void FixEhdWall::post_force(int vflag)
     for (int s = 0; s < 2; ++s) {
       if (!has_[s]) continue;
       double *rec = records_[i] + s * ehd::RECORD;
+      const bool kept = (kept_[i] >> s) & 1;
       const double sgn = s == 0 ? -1.0 : 1.0;    // the normal from the atom to the wall
       const double gap = sgn * (at_[s] - x[i][dim_]) - radius[i];
       const double u = sgn * v[i][dim_];
@@ -133,11 +139,9 @@ void FixEhdWall::post_force(int vflag)
         ehd::Bodies p{};
         // the film: the gap at the time of the velocities (velocity Verlet); film no: at the positions, as dry styles
         p.gap = law.fluid.film ? gap + 0.5 * u * dt : gap;
-        const double range = liquid ? std::max(Sc, ehd::layer_thickness(liquid[i], radius[i])) : Sc;
-        if (!ehd::worth_keeping(rec) && !(p.gap <= range + std::fabs(u) * dt)) {
-          ehd::clear_record(rec);
-          continue;
-        }
+        if (!kept && !(p.gap <= Sc + std::fabs(u) * dt) &&
+            !(liquid && p.gap <= ehd::layer_thickness(liquid[i], radius[i]) + std::fabs(u) * dt))
+          continue;    // out of range, and stays out (its record is a cleared one)
         p.n[dim_] = sgn;
         p.u = u;
         for (int d = 0; d < 3; ++d) {
@@ -150,7 +154,8 @@ void FixEhdWall::post_force(int vflag)
         p.im = 1.0 / rmass[i];
         p.cp = pair_->compliance(type[i]) + compliance_;
         const long status = ehd::step_contact(rec, p, dt, law, coeffs_[type[i]]);
-        if ((status & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE)) && (bad < 0 || atom->tag[i] < bad)) bad = atom->tag[i];
+        if (status & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE)) bad[0] = std::min<bigint>(bad[0], atom->tag[i]);
+        if (status & ehd::UNRESOLVED) bad[1] = std::min<bigint>(bad[1], atom->tag[i]);
         if (liquid) {    // the liquid after the pairs' step: one rank steps a wall contact
           double da, db;
           const double pull = ehd::bridge_step(rec + ehd::REC_BRIDGE, p.gap, p.ra, 0.0, liquid[i], 0.0,
@@ -158,6 +163,14 @@ void FixEhdWall::post_force(int vflag)
           liquid[i] += da;
           for (int d = 0; d < 3; ++d) rec[ehd::REC_FORCE + d] += pull * p.n[d];
         }
+        if (!ehd::worth_keeping(rec)) {    // the contact has ended: a cleared record from now
+          ehd::clear_record(rec);
+          kept_[i] &= ~(1 << s);
+          continue;
+        }
+        kept_[i] |= 1 << s;
+      } else if (!kept) {
+        continue;
       }
       if (rec[ehd::REC_BRIDGE] > 0.0) {
         bridges_[0] += 1.0;
@@ -176,22 +189,48 @@ void FixEhdWall::post_force(int vflag)
       }
     }
   }
-  bigint any = bad < 0 ? -1 : bad, lowest;
-  bigint key = any < 0 ? std::numeric_limits<bigint>::max() : any;
-  MPI_Allreduce(&key, &lowest, 1, MPI_LMP_BIGINT, MPI_MIN, world);
-  if (lowest != std::numeric_limits<bigint>::max())
+  MPI_Allreduce(MPI_IN_PLACE, bad, 2, MPI_LMP_BIGINT, MPI_MIN, world);
+  if (bad[0] != NONE)
     error->all(FLERR, "fix ehd/wall: the law could not step the contact of atom {} with the wall over the "
-                      "timestep (sub-step limit or a state that is not finite): use a shorter timestep", lowest);
+                      "timestep (sub-step limit or a state that is not finite): use a shorter timestep", bad[0]);
+  if (bad[1] != NONE && !warned_unresolved_ && comm->me == 0)    // once a run: not a failure, a caveat
+    error->warning(FLERR, "fix ehd/wall: the film force between atom {} and the wall (and perhaps others) changes "
+                          "its velocity by less than {:g} of itself in a step: lost to rounding, it may be given as "
+                          "0 (masses far beyond the film's resistance, or a timestep far too short)",
+                   bad[1], ehd::RESOLUTION);
+  if (bad[1] != NONE) warned_unresolved_ = true;
 }
 
-void FixEhdWall::grow_arrays(int nmax) { memory->grow(records_, nmax, WIDTH, "ehd/wall:records"); }
+void FixEhdWall::grow_arrays(int nmax)
+{
+  memory->grow(records_, nmax, WIDTH, "ehd/wall:records");
+  memory->grow(kept_, nmax, "ehd/wall:kept");
+}
 
-void FixEhdWall::copy_arrays(int i, int j, int) { std::copy(records_[i], records_[i] + WIDTH, records_[j]); }
+void FixEhdWall::copy_arrays(int i, int j, int)
+{
+  std::copy(records_[i], records_[i] + WIDTH, records_[j]);
+  kept_[j] = kept_[i];
+}
 
 void FixEhdWall::set_arrays(int i)
 {
   ehd::clear_record(records_[i]);
   ehd::clear_record(records_[i] + ehd::RECORD);
+  kept_[i] = 0;
+}
+
+// kept_[i] from atom i's records (that came from another rank or a restart file), clearing those not kept
+void FixEhdWall::note_kept(int i)
+{
+  kept_[i] = 0;
+  for (int s = 0; s < 2; ++s) {
+    double *rec = records_[i] + s * ehd::RECORD;
+    if (ehd::worth_keeping(rec))
+      kept_[i] |= 1 << s;
+    else
+      ehd::clear_record(rec);
+  }
 }
 
 int FixEhdWall::pack_exchange(int i, double *buf)
@@ -203,6 +242,7 @@ int FixEhdWall::pack_exchange(int i, double *buf)
 int FixEhdWall::unpack_exchange(int nlocal, double *buf)
 {
   std::copy(buf, buf + WIDTH, records_[nlocal]);
+  note_kept(nlocal);
   return WIDTH;
 }
 
@@ -219,6 +259,7 @@ void FixEhdWall::unpack_restart(int nlocal, int nth)
   int m = 0;
   for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
   std::copy(extra[nlocal] + m + 1, extra[nlocal] + m + 1 + WIDTH, records_[nlocal]);
+  note_kept(nlocal);
 }
 
 int FixEhdWall::size_restart(int) { return WIDTH + 1; }
@@ -232,4 +273,4 @@ double FixEhdWall::compute_vector(int n)
   return all[n];
 }
 
-double FixEhdWall::memory_usage() { return static_cast<double>(atom->nmax) * WIDTH * sizeof(double); }
+double FixEhdWall::memory_usage() { return static_cast<double>(atom->nmax) * (WIDTH * sizeof(double) + 1); }

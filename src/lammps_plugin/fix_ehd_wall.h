@@ -48,6 +48,11 @@ class FixEhdWall : public Fix {
   std::vector<ehd::TangentialCoeffs> coeffs_;    // per atom type, against the walls
   class PairEhdWet *pair_ = nullptr;
   double **records_ = nullptr;    // per atom: the records of its contact with LO, then HI
+  // per atom: bit s set when record s is worth keeping (wet_contact.h); a record whose bit is clear is a cleared
+  // one, so that post_force skips an atom out of range of both walls without reading its records
+  unsigned char *kept_ = nullptr;
+  void note_kept(int i);
+  bool warned_unresolved_ = false;    // this run has warned of an UNRESOLVED film force
   double bridges_[2] = {0.0, 0.0};    // this rank's wall bridges and their liquid (m^3), of the last step
 };
 

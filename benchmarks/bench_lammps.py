@@ -14,13 +14,17 @@ same ``dt`` (a twentieth of the Hertz time, which the dry step needs). The conta
   ``tangential mindlin NULL`` with Coulomb friction 0.3, ``rolling sds``, ``twisting marshall``, and
   ``fix wall/gran`` with the same model for the wall;
 * ehd: ``pair_style ehd/wet`` (the wet law, tangential parts on, friction 0.3, rolling and twisting
-  0.01) and ``fix ehd/wall`` for the wall.
+  0.01) and ``fix ehd/wall`` for the wall;
+* ehd film no: the same with ``film no``, the dry limit. No bead of either packing touches another, so the
+  law has nothing to compute: its steps per second are the coupling's own cost (the loop over the
+  neighbour list, the contacts' records, the force scatter, the wall), a floor under the wet step's.
 
 Two packings: ``suspension`` (lattice gap 0.2 mm: the beads apart, no pair in the film) and ``bed``
-(gap 10 um: every neighbour in the film). After ``--warm`` steps each, the two instances run
-``--chunk`` steps in turn, ``--repeat`` times, so that both see the same load of a shared machine; the
+(gap 10 um: every neighbour in the film). After ``--warm`` steps each, the three instances run
+``--chunk`` steps in turn, ``--repeat`` times, so that all see the same load of a shared machine; the
 steps per second of each are the median over the chunks, ``ratio`` = native / ehd steps per second
-(the wet step's cost in native steps). With ``--ranks 2`` (default) the script also runs itself under
+(the wet step's cost in native steps), ``ratio_film_no`` = native / ehd film no (the floor of ``ratio``).
+With ``--ranks 2`` (default) the script also runs itself under
 ``mpiexec -n 2`` (the mpich wheel's) and prints the 2-rank ratios and their ratio to the 1-rank ones.
 Keys ``steps_per_s_native`` and ``steps_per_s_ehd``: the bed, 1 rank.
 """
@@ -45,8 +49,9 @@ GAPS = {"suspension": 0.2e-3, "bed": 10e-6}
 MU, MU_R, MU_T = 0.3, 0.01, 0.01
 
 
-def build(lmp, n, gap, seed, wet):
-    """The settling packing in ``lmp`` (the same atoms, velocities and dt for both contacts)."""
+def build(lmp, n, gap, seed, wet, film=True):
+    """The settling packing in ``lmp`` (the same atoms, velocities and dt for every contact); ``film=False``:
+    ehd/wet's ``film no``."""
     glass, oil = material("glass"), fluid("silicone-oil-10cSt")
     rng = np.random.default_rng(seed)
     pitch = 2 * R + gap
@@ -73,7 +78,7 @@ def build(lmp, n, gap, seed, wet):
         f"fix drag all viscous {6 * math.pi * oil.viscosity * R}", f"timestep {dt}",
     ])
     if wet:
-        lmp.commands_list([f"pair_style ehd/wet {oil.viscosity} {CUTOFF}",
+        lmp.commands_list([f"pair_style ehd/wet {oil.viscosity} {CUTOFF}" + ("" if film else " film no"),
                            f"pair_coeff * * {glass.E} {glass.nu} friction {MU} rolling {MU_R} twisting {MU_T}",
                            f"fix wall all ehd/wall zplane 0 NULL {glass.E} {glass.nu} friction {MU}"])
     else:
@@ -105,11 +110,11 @@ def alternate(runs, chunk, repeat):
 def measure(packing, n, seed, warm, chunk, repeat):
     """Median steps per second of native and ehd, alternating chunks in this process."""
     runs = {}
-    for wet in (False, True):
+    for name, wet, film in (("native", False, True), ("ehd", True, True), ("ehd_film_no", True, False)):
         lmp = lammps_plugin.lammps(cmdargs=["-log", "none", "-screen", "none"])
-        build(lmp, n, GAPS[packing], seed, wet)
+        build(lmp, n, GAPS[packing], seed, wet, film)
         lmp.command(f"run {warm}")
-        runs["ehd" if wet else "native"] = lmp
+        runs[name] = lmp
     out, spread = alternate(runs, chunk, repeat)
     out["spread"] = spread
     for lmp in runs.values():
@@ -123,7 +128,9 @@ def one_count(args):
     for packing in ("suspension", "bed"):
         m = measure(packing, args.n, args.seed, args.warm, args.chunk, args.repeat)
         result[packing] = {"steps_per_s_native": round(m["native"], 2), "steps_per_s_ehd": round(m["ehd"], 2),
-                           "ratio": round(m["native"] / m["ehd"], 3), "spread": m["spread"]}
+                           "steps_per_s_ehd_film_no": round(m["ehd_film_no"], 2),
+                           "ratio": round(m["native"] / m["ehd"], 3),
+                           "ratio_film_no": round(m["native"] / m["ehd_film_no"], 3), "spread": m["spread"]}
     return result
 
 
@@ -161,7 +168,8 @@ def main(argv=None):
         return
     one = one_count(args)
     out = {"steps_per_s_native": one["bed"]["steps_per_s_native"], "steps_per_s_ehd": one["bed"]["steps_per_s_ehd"],
-           "ratio_bed": one["bed"]["ratio"], "ratio_suspension": one["suspension"]["ratio"], "n": args.n,
+           "ratio_bed": one["bed"]["ratio"], "ratio_suspension": one["suspension"]["ratio"],
+           "ratio_bed_film_no": one["bed"]["ratio_film_no"], "n": args.n,
            "one_rank": one}
     if args.ranks > 1:
         more = on_ranks(args.ranks, passed)

@@ -1,10 +1,21 @@
 // The tangential, rolling and twisting parts of the wet contact law: the port of
 // ehdcollide.dem.tangential (same operations in the same order; see tangential.h and that module's
 // docstrings for the formulas and their sources).
+// No FMA contraction whatever the build's flags (as normal_law.cpp: a fused multiply-add rounds once where the
+// reference rounds twice).
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
+#pragma GCC optimize("fp-contract=off")
+#endif
+#if defined(__FAST_MATH__)
+#error "tangential.cpp must not be built with -ffast-math or -Ofast"
+#endif
 #include "tangential.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 
 namespace ehd {
 
@@ -119,6 +130,150 @@ void add_lubrication(double eta, double h, const TangentialPair& p, TangentialOu
         out.tj[1] -= R.lj * ng.y - nh.y - tw * n[1];
         out.tj[2] -= R.lj * ng.z - nh.z - tw * n[2];
     }
+}
+
+// add_lubrication of up to BLOCK film pairs at once, each pair's operations those of add_lubrication in its
+// order, so that each result is add_lubrication's bit for bit: in vector lanes (GCC/Clang vector extensions,
+// W = 2 doubles, SSE2's width: +, -, *, / IEEE per lane, the selects exact), the logs one per pair (std::log)
+// in a loop of their own, which keeps the calls apart from the vector code and lets them overlap.
+constexpr int W = 2;
+constexpr int BLOCK = 8;
+typedef double vd __attribute__((vector_size(W * sizeof(double))));
+typedef long long vl __attribute__((vector_size(W * sizeof(double))));
+
+inline vd load(const double* a) {
+    vd v;
+    std::memcpy(&v, a, sizeof v);
+    return v;
+}
+
+inline void store(double* a, vd v) { std::memcpy(a, &v, sizeof v); }
+
+struct FilmBlock {
+    int m = 0;                            // pairs waiting
+    double ri[BLOCK], rj[BLOCK], h[BLOCK];  // their radii and lubrication gaps
+    const TangentialPair* q[BLOCK];
+    TangentialOut* o[BLOCK];
+    double zq = -1.0, zz = 0.0;           // hurwitz_zeta3 of the last q (as hurwitz_zeta3_kept, local)
+    TangentialOut pad{};                  // the output of a lane that pads m to a multiple of W
+
+    void add(const TangentialPair* p, double hp, TangentialOut* out) {
+        ri[m] = p->ri;
+        rj[m] = p->rj;
+        h[m] = hp;
+        q[m] = p;
+        o[m] = out;
+        ++m;
+    }
+
+    double isum_[BLOCK], x_[BLOCK], L_[BLOCK], z3_[BLOCK];  // run's stages' results
+
+    void run(double eta);
+    template <bool WALLS>
+    void lanes(int l, double eta);
+};
+
+
+// Lanes l .. l+W-1 of run's last stage; WALLS: whether any of them is at a wall (false: no selects).
+template <bool WALLS>
+void FilmBlock::lanes(int l, double eta) {
+    vd ri = load(this->ri + l), rj = load(this->rj + l), h = load(this->h + l);
+    vd isum = load(isum_ + l), x = load(x_ + l), L = load(L_ + l), z3 = load(z3_ + l);
+    const vd zero = {};
+    vl wall = rj <= 0.0;
+    auto sel = [&](vd walls, vd spheres) { return WALLS ? (wall ? walls : spheres) : spheres; };
+    vd Rs = ri * (1.0 - x);
+    L = 0.0 < L ? L : zero;
+    vd pp = 3.0 * x * x - 3.0 * x + 2.0;
+    vd ip = 1.0 / pp;
+    vd A = 6.0 * PI * eta * Rs * (4.0 / 15.0) * pp * (L + KA);
+    vd B = 6.0 * PI * eta * Rs * Rs * B0 * (1.0 - 2.0 * x);
+    vd C = PI * eta * ri * ri * ri * (1.0 - x) * (16.0 / 5.0 - 0.4 * (1.0 + 3.0 * x) * (1.0 + 3.0 * x) * ip) *
+           (L + KC);
+    vd stretch = 0.5 * ip * (1.0 + h * isum);
+    vd li = ri * (1.0 + 3.0 * x) * stretch;
+    vd lj = sel(zero, rj * (4.0 - 3.0 * x) * stretch);
+    vd x1 = 1.0 - x;
+    vd xs = x1 < x ? x1 : x;
+    vd a_s = sel(ri, ri <= rj ? ri : rj);
+    vd ys = 1.0 - xs;
+    vd k = ys * ys * (ys * z3 - 0.5 * h / a_s * L);
+    vd K = 8.0 * PI * eta * a_s * a_s * a_s * (0.0 < k ? k : zero);
+    vd n0, n1, n2, v0, v1, v2, wi0, wi1, wi2, wj0, wj1, wj2;
+    for (int e = 0; e < W; ++e) {
+        const TangentialPair& p = *q[l + e];
+        n0[e] = p.n[0], n1[e] = p.n[1], n2[e] = p.n[2];
+        v0[e] = p.v[0], v1[e] = p.v[1], v2[e] = p.v[2];
+        wi0[e] = p.wi[0], wi1[e] = p.wi[1], wi2[e] = p.wi[2];
+        wj0[e] = p.wj[0], wj1[e] = p.wj[1], wj2[e] = p.wj[2];
+    }
+    vd vn = v0 * n0 + v1 * n1 + v2 * n2;
+    vd m0 = sel(li * wi0, li * wi0 + lj * wj0);
+    vd m1 = sel(li * wi1, li * wi1 + lj * wj1);
+    vd m2 = sel(li * wi2, li * wi2 + lj * wj2);
+    vd r0 = sel(wi0, wi0 - wj0);
+    vd r1 = sel(wi1, wi1 - wj1);
+    vd r2 = sel(wi2, wi2 - wj2);
+    vd w0 = v0 - vn * n0 + (m1 * n2 - m2 * n1);
+    vd w1 = v1 - vn * n1 + (m2 * n0 - m0 * n2);
+    vd w2 = v2 - vn * n2 + (m0 * n1 - m1 * n0);
+    vd qx = r1 * n2 - r2 * n1, qy = r2 * n0 - r0 * n2, qz = r0 * n1 - r1 * n0;
+    vd g0 = A * w0 + B * qx, g1 = A * w1 + B * qy, g2 = A * w2 + B * qz;
+    vd e0 = B * w0 + C * qx, e1 = B * w1 + C * qy, e2 = B * w2 + C * qz;
+    vd ngx = n1 * g2 - n2 * g1, ngy = n2 * g0 - n0 * g2, ngz = n0 * g1 - n1 * g0;
+    vd nhx = n1 * e2 - n2 * e1, nhy = n2 * e0 - n0 * e2, nhz = n0 * e1 - n1 * e0;
+    vd tw = K * (r0 * n0 + r1 * n1 + r2 * n2);
+    vd ti0 = li * ngx + nhx + tw * n0, ti1 = li * ngy + nhy + tw * n1, ti2 = li * ngz + nhz + tw * n2;
+    vd tj0 = lj * ngx - nhx - tw * n0, tj1 = lj * ngy - nhy - tw * n1, tj2 = lj * ngz - nhz - tw * n2;
+    for (int e = 0; e < W; ++e) {
+        TangentialOut& out = *o[l + e];
+        out.f[0] -= g0[e];
+        out.f[1] -= g1[e];
+        out.f[2] -= g2[e];
+        out.ti[0] -= ti0[e];
+        out.ti[1] -= ti1[e];
+        out.ti[2] -= ti2[e];
+        if (!WALLS || !wall[e]) {
+            out.tj[0] -= tj0[e];
+            out.tj[1] -= tj1[e];
+            out.tj[2] -= tj2[e];
+        }
+    }
+}
+
+void FilmBlock::run(double eta) {
+    if (m == 0) return;
+    while (m % W) add(q[m - 1], h[m - 1], &pad);  // pad lanes: the last pair again, its result dropped
+    const vd zero = {};
+    double t_[BLOCK];
+    for (int l = 0; l < m; l += W) {  // resistances up to the log's argument
+        vd ri = load(this->ri + l), rj = load(this->rj + l), h = load(this->h + l);
+        vl wall = rj <= 0.0;
+        vd isum = wall ? zero : 1.0 / (ri + rj);
+        vd x = ri * isum;
+        vd Rs = ri * (1.0 - x);
+        store(isum_ + l, isum);
+        store(x_ + l, x);
+        store(t_ + l, Rs / h);
+    }
+    for (int l = 0; l < m; ++l) {
+        L_[l] = std::log(t_[l]);
+        double x = x_[l];
+        double xs = std::min(x, 1.0 - x);
+        double ys = 1.0 - xs;
+        if (rj[l] <= 0.0) {
+            z3_[l] = ZETA3;
+        } else {
+            if (ys != zq) zz = hurwitz_zeta3(ys), zq = ys;
+            z3_[l] = zz;
+        }
+    }
+    for (int l = 0; l < m; l += W) {
+        bool walls = false;
+        for (int e = 0; e < W; ++e) walls |= rj[l + e] <= 0.0;
+        walls ? lanes<true>(l, eta) : lanes<false>(l, eta);
+    }
+    m = 0;
 }
 
 // LAMMPS's rotate_rescale_vec of h[0..2]: into the plane normal to nx, the same length.
@@ -300,6 +455,24 @@ void tangential_step(const TangentialCoeffs& c, const TangentialFluid& fl, const
         for (int k = 0; k < 3; ++k) out.f[k] = out.ti[k] = out.tj[k] = 0.0;
     }
     if (fl.film && p.phase != 0) add_lubrication(fl.eta, std::max(p.film, fl.hmin), p, out);
+}
+
+void tangential_steps(int n, const TangentialCoeffs* const c[], const TangentialFluid& fl, const TangentialPair p[],
+                      double dt, double* const hist[], TangentialOut out[]) {
+    FilmBlock film;
+    for (int k = 0; k < n; ++k) {
+        if (p[k].phase == 3 && p[k].overlap > 0.0) {
+            solid(*c[k], p[k], dt, hist[k], out[k]);
+        } else {
+            for (int d = 0; d < TANG_NHIST; ++d) hist[k][d] = 0.0;
+            for (int d = 0; d < 3; ++d) out[k].f[d] = out[k].ti[d] = out[k].tj[d] = 0.0;
+        }
+        if (fl.film && p[k].phase != 0) {
+            film.add(p + k, std::max(p[k].film, fl.hmin), out + k);
+            if (film.m == BLOCK) film.run(fl.eta);
+        }
+    }
+    film.run(fl.eta);
 }
 
 double mindlin_kt_same(double E, double nu) { return 8.0 * (1.0 / (2.0 * (2.0 - nu) * (1.0 + nu) / E * 2.0)); }

@@ -70,6 +70,12 @@ struct TangentialOut {
 void tangential_step(const TangentialCoeffs& c, const TangentialFluid& fl, const TangentialPair& p, double dt,
                      double hist[TANG_NHIST], TangentialOut& out);
 
+// n pairs at once: the same results, bit for bit, as tangential_step(*c[k], fl, p[k], dt, hist[k], out[k]) for
+// k = 0 .. n-1 (the film pairs' lubrication evaluated four at a time in vector lanes, the same operations in the
+// same order per pair). The pairs' hist and out must not overlap.
+void tangential_steps(int n, const TangentialCoeffs* const c[], const TangentialFluid& fl, const TangentialPair p[],
+                      double dt, double* const hist[], TangentialOut out[]);
+
 // The lubrication part alone (no solid part, no history) at the gap h (m, > 0; no floor applied):
 // what tangential_step adds with fl.film at h = max(p.film, fl.hmin). out is overwritten.
 void lubrication(double eta, double h, const TangentialPair& p, TangentialOut& out);

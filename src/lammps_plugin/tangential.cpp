@@ -135,7 +135,8 @@ void add_lubrication(double eta, double h, const TangentialPair& p, TangentialOu
 // add_lubrication of up to BLOCK film pairs at once, each pair's operations those of add_lubrication in its
 // order, so that each result is add_lubrication's bit for bit: in vector lanes (GCC/Clang vector extensions,
 // W = 2 doubles, SSE2's width: +, -, *, / IEEE per lane, the selects exact), the logs one per pair (std::log)
-// in a loop of their own, which keeps the calls apart from the vector code and lets them overlap.
+// in a loop of their own, which keeps the calls apart from the vector code and lets them overlap. What depends
+// on the radii alone (Radii) is computed once for a run of lanes of the same radii (a monodisperse packing: once).
 constexpr int W = 2;
 constexpr int BLOCK = 8;
 typedef double vd __attribute__((vector_size(W * sizeof(double))));
@@ -149,13 +150,63 @@ inline vd load(const double* a) {
 
 inline void store(double* a, vd v) { std::memcpy(a, &v, sizeof v); }
 
+inline vd positive(vd a) { return 0.0 < a ? a : vd{}; }  // std::max(0.0, a) per lane
+
+// resistances' factors of W pairs that depend on their radii alone: the leading factors of its products, in its
+// order (A = A0 (L + KA), C = C0 (L + KC), stretch = hip (1 + h isum), li = li0 stretch, lj = lj0 stretch,
+// K = K0 max(0, ys2 (ysz3 - 0.5 h / a_s L))).
+struct Radii {
+    vd ri, rj, isum, Rs, A0, B, C0, hip, li0, lj0, a_s, ys2, ysz3, K0;
+
+    bool same(vd ri_, vd rj_) const {
+        vl eq = (ri == ri_) & (rj == rj_);
+        for (int e = 0; e < W; ++e)
+            if (!eq[e]) return false;
+        return true;
+    }
+
+    void set(vd ri_, vd rj_, double eta, double& zq, double& zz) {
+        ri = ri_, rj = rj_;
+        vl wall = rj <= 0.0;
+        isum = wall ? vd{} : 1.0 / (ri + rj);
+        vd x = ri * isum;
+        Rs = ri * (1.0 - x);
+        vd pp = 3.0 * x * x - 3.0 * x + 2.0;
+        vd ip = 1.0 / pp;
+        A0 = 6.0 * PI * eta * Rs * (4.0 / 15.0) * pp;
+        B = 6.0 * PI * eta * Rs * Rs * B0 * (1.0 - 2.0 * x);
+        C0 = PI * eta * ri * ri * ri * (1.0 - x) * (16.0 / 5.0 - 0.4 * (1.0 + 3.0 * x) * (1.0 + 3.0 * x) * ip);
+        hip = 0.5 * ip;
+        li0 = ri * (1.0 + 3.0 * x);
+        lj0 = rj * (4.0 - 3.0 * x);
+        vd x1 = 1.0 - x;
+        vd xs = x1 < x ? x1 : x;
+        a_s = (wall | (ri <= rj)) ? ri : rj;
+        vd ys = 1.0 - xs, z3{};
+        for (int e = 0; e < W; ++e) {
+            if (wall[e]) {
+                z3[e] = ZETA3;
+            } else {
+                if (ys[e] != zq) zz = hurwitz_zeta3(ys[e]), zq = ys[e];
+                z3[e] = zz;
+            }
+        }
+        ys2 = ys * ys;
+        ysz3 = ys * z3;
+        K0 = 8.0 * PI * eta * a_s * a_s * a_s;
+    }
+};
+
 struct FilmBlock {
-    int m = 0;                            // pairs waiting
+    int m = 0;                              // pairs waiting
     double ri[BLOCK], rj[BLOCK], h[BLOCK];  // their radii and lubrication gaps
     const TangentialPair* q[BLOCK];
     TangentialOut* o[BLOCK];
-    double zq = -1.0, zz = 0.0;           // hurwitz_zeta3 of the last q (as hurwitz_zeta3_kept, local)
-    TangentialOut pad{};                  // the output of a lane that pads m to a multiple of W
+    TangentialOut pad{};                    // the output of a lane that pads m to a multiple of W
+    double zq = -1.0, zz = 0.0;             // hurwitz_zeta3 of the last q (as hurwitz_zeta3_kept, local)
+    Radii radii[BLOCK / W + 1];             // computed for lanes l in slot l / W; the last block's last: BLOCK / W
+    const Radii* of[BLOCK / W];             // lanes l's: of[l / W]
+    bool any = false;                       // whether slot BLOCK / W holds any
 
     void add(const TangentialPair* p, double hp, TangentialOut* out) {
         ri[m] = p->ri;
@@ -166,39 +217,26 @@ struct FilmBlock {
         ++m;
     }
 
-    double isum_[BLOCK], x_[BLOCK], L_[BLOCK], z3_[BLOCK];  // run's stages' results
-
     void run(double eta);
     template <bool WALLS>
-    void lanes(int l, double eta);
+    void lanes(int l, const double L_[]);
 };
 
-
-// Lanes l .. l+W-1 of run's last stage; WALLS: whether any of them is at a wall (false: no selects).
+// Lanes l .. l+W-1 of run's last stage, their logs L_[l..]; WALLS: whether any of them is at a wall (false: no
+// selects).
 template <bool WALLS>
-void FilmBlock::lanes(int l, double eta) {
-    vd ri = load(this->ri + l), rj = load(this->rj + l), h = load(this->h + l);
-    vd isum = load(isum_ + l), x = load(x_ + l), L = load(L_ + l), z3 = load(z3_ + l);
-    const vd zero = {};
+void FilmBlock::lanes(int l, const double L_[]) {
+    const Radii& r = *of[l / W];
+    vd rj = load(this->rj + l), h = load(this->h + l), L = positive(load(L_ + l));
     vl wall = rj <= 0.0;
     auto sel = [&](vd walls, vd spheres) { return WALLS ? (wall ? walls : spheres) : spheres; };
-    vd Rs = ri * (1.0 - x);
-    L = 0.0 < L ? L : zero;
-    vd pp = 3.0 * x * x - 3.0 * x + 2.0;
-    vd ip = 1.0 / pp;
-    vd A = 6.0 * PI * eta * Rs * (4.0 / 15.0) * pp * (L + KA);
-    vd B = 6.0 * PI * eta * Rs * Rs * B0 * (1.0 - 2.0 * x);
-    vd C = PI * eta * ri * ri * ri * (1.0 - x) * (16.0 / 5.0 - 0.4 * (1.0 + 3.0 * x) * (1.0 + 3.0 * x) * ip) *
-           (L + KC);
-    vd stretch = 0.5 * ip * (1.0 + h * isum);
-    vd li = ri * (1.0 + 3.0 * x) * stretch;
-    vd lj = sel(zero, rj * (4.0 - 3.0 * x) * stretch);
-    vd x1 = 1.0 - x;
-    vd xs = x1 < x ? x1 : x;
-    vd a_s = sel(ri, ri <= rj ? ri : rj);
-    vd ys = 1.0 - xs;
-    vd k = ys * ys * (ys * z3 - 0.5 * h / a_s * L);
-    vd K = 8.0 * PI * eta * a_s * a_s * a_s * (0.0 < k ? k : zero);
+    vd A = r.A0 * (L + KA);
+    vd B = r.B;
+    vd C = r.C0 * (L + KC);
+    vd stretch = r.hip * (1.0 + h * r.isum);
+    vd li = r.li0 * stretch;
+    vd lj = sel(vd{}, r.lj0 * stretch);
+    vd K = r.K0 * positive(r.ys2 * (r.ysz3 - 0.5 * h / r.a_s * L));
     vd n0, n1, n2, v0, v1, v2, wi0, wi1, wi2, wj0, wj1, wj2;
     for (int e = 0; e < W; ++e) {
         const TangentialPair& p = *q[l + e];
@@ -244,35 +282,25 @@ void FilmBlock::lanes(int l, double eta) {
 void FilmBlock::run(double eta) {
     if (m == 0) return;
     while (m % W) add(q[m - 1], h[m - 1], &pad);  // pad lanes: the last pair again, its result dropped
-    const vd zero = {};
-    double t_[BLOCK];
-    for (int l = 0; l < m; l += W) {  // resistances up to the log's argument
-        vd ri = load(this->ri + l), rj = load(this->rj + l), h = load(this->h + l);
-        vl wall = rj <= 0.0;
-        vd isum = wall ? zero : 1.0 / (ri + rj);
-        vd x = ri * isum;
-        vd Rs = ri * (1.0 - x);
-        store(isum_ + l, isum);
-        store(x_ + l, x);
-        store(t_ + l, Rs / h);
-    }
-    for (int l = 0; l < m; ++l) {
-        L_[l] = std::log(t_[l]);
-        double x = x_[l];
-        double xs = std::min(x, 1.0 - x);
-        double ys = 1.0 - xs;
-        if (rj[l] <= 0.0) {
-            z3_[l] = ZETA3;
-        } else {
-            if (ys != zq) zz = hurwitz_zeta3(ys), zq = ys;
-            z3_[l] = zz;
+    double t_[BLOCK], L_[BLOCK];
+    const Radii* last = any ? &radii[BLOCK / W] : nullptr;
+    for (int l = 0; l < m; l += W) {  // the radii's factors, the log's argument
+        vd ri = load(this->ri + l), rj = load(this->rj + l);
+        if (!last || !last->same(ri, rj)) {
+            radii[l / W].set(ri, rj, eta, zq, zz);
+            last = &radii[l / W];
         }
+        of[l / W] = last;
+        store(t_ + l, last->Rs / load(h + l));
     }
+    for (int l = 0; l < m; ++l) L_[l] = std::log(t_[l]);
     for (int l = 0; l < m; l += W) {
         bool walls = false;
         for (int e = 0; e < W; ++e) walls |= rj[l + e] <= 0.0;
-        walls ? lanes<true>(l, eta) : lanes<false>(l, eta);
+        walls ? lanes<true>(l, L_) : lanes<false>(l, L_);
     }
+    if (last != &radii[BLOCK / W]) radii[BLOCK / W] = *last;
+    any = true;
     m = 0;
 }
 

@@ -1,6 +1,6 @@
 """The tangential parts in C++ (src/lammps_plugin/tangential.cpp) on the bed: scalar against batched, one process.
 
-    python benchmarks/bench_tangential_cxx.py [--pairs 30000] [--steps 40] [--rounds 5]
+    python benchmarks/bench_tangential_cxx.py [--pairs 30000] [--steps 40] [--rounds 5] [--mixed]
 
 The bed of ``bench_law_cxx.py`` (``bed``: film pairs of glass beads in 10 cSt silicone oil, sliding and
 spinning) recorded once through the C++ ``step_contact``; each step's tangential inputs (the bodies, the normal
@@ -8,7 +8,8 @@ law's phase and film after its step) replayed through ``ehd::tangential_step`` o
 ``ehd::tangential_steps`` over all pairs (the shim ``tangential_capi.cpp``, built with the flags of
 ``tests/test_law_cxx.py``), alternately, timed inside the shim by the thread's CPU time. Prints ns per contact
 of each (best of the rounds), their ratio, and whether both gave the same forces, torques and histories bit for
-bit.
+bit. ``--mixed``: the pairs' radii replaced by 0.4, 0.5 or 0.6 mm at random (the gaps and speeds kept), where the
+monodisperse bed's have one.
 """
 
 from __future__ import annotations
@@ -75,6 +76,7 @@ def main(argv=None):
     ap.add_argument("--pairs", type=int, default=30_000)
     ap.add_argument("--steps", type=int, default=40)
     ap.add_argument("--rounds", type=int, default=5, help="alternating timed replays of each")
+    ap.add_argument("--mixed", action="store_true", help="radii 0.4, 0.5 or 0.6 mm at random")
     ap.add_argument("--cxxflags", default="", help="more compiler flags (e.g. '-O3 -march=native')")
     args = ap.parse_args(argv)
     law, v_t, _, dt = setup()
@@ -84,6 +86,10 @@ def main(argv=None):
         so_law = load(build(d))
         so = build_tangential(d, args.cxxflags.split())
         per_step = bed_pairs(so_law, law, v_t, dt, args.pairs, args.steps)
+        if args.mixed:
+            rng = np.random.default_rng(3)
+            for p in per_step:
+                p["ri"], p["rj"] = (rng.choice([4e-4, 5e-4, 6e-4], args.pairs) for _ in range(2))
         phases = np.bincount(np.concatenate([p["phase"] for p in per_step]), minlength=4)
         best, outs = {}, {}
         for _ in range(args.rounds):
@@ -95,10 +101,10 @@ def main(argv=None):
                     got.append(out)
                 best[name] = min(best.get(name, np.inf), seconds)
                 outs[name] = (np.stack(got), hist)
-        same = all((a == b).all() or (np.isnan(a) == np.isnan(b)).all() and (a[~np.isnan(a)] == b[~np.isnan(b)]).all()
-                   for a, b in zip(outs["scalar"], outs["batched"]))
+        same = all((a.view(np.uint64) == b.view(np.uint64)).all() for a, b in zip(outs["scalar"], outs["batched"]))
     per = {k: v / (args.pairs * args.steps) * 1e9 for k, v in best.items()}
-    print(f"bed: {args.pairs} contacts, {args.steps} steps, phases OUT/LAT/RIGID/SOLID {phases.tolist()}; "
+    name = "bed (radii mixed)" if args.mixed else "bed"
+    print(f"{name}: {args.pairs} contacts, {args.steps} steps, phases OUT/LAT/RIGID/SOLID {phases.tolist()}; "
           f"flags {' '.join(FLAGS + tuple(args.cxxflags.split()))}")
     print(f"tangential_step per pair {per['scalar']:6.1f} ns/contact, tangential_steps {per['batched']:6.1f} "
           f"ns/contact, ratio {per['scalar'] / per['batched']:.2f}; bit-identical: {same}")

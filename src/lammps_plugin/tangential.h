@@ -71,8 +71,9 @@ void tangential_step(const TangentialCoeffs& c, const TangentialFluid& fl, const
                      double hist[TANG_NHIST], TangentialOut& out);
 
 // n pairs at once: the same results, bit for bit, as tangential_step(*c[k], fl, p[k], dt, hist[k], out[k]) for
-// k = 0 .. n-1 (the film pairs' lubrication evaluated four at a time in vector lanes, the same operations in the
-// same order per pair). The pairs' hist and out must not overlap.
+// k = 0 .. n-1, and faster (the film pairs' lubrication in blocks of 8, two pairs per vector, the same operations
+// in the same order per pair; tangential.cpp). The pairs' hist and out must not overlap. Keeps no state between
+// calls (thread-safe); the more film pairs per call, the fewer the padded lanes (at most one per call).
 void tangential_steps(int n, const TangentialCoeffs* const c[], const TangentialFluid& fl, const TangentialPair p[],
                       double dt, double* const hist[], TangentialOut out[]);
 

@@ -141,13 +141,14 @@ void FixEhdWall::post_force(int vflag)
         if (!kept && !(film_gap <= Sc + std::fabs(u) * dt) &&
             !(liquid && film_gap <= ehd::layer_thickness(liquid[i], radius[i]) + std::fabs(u) * dt))
           continue;    // out of range, and stays out (its record is a cleared one)
-        ehd::Bodies p{};    // (zeroed here, not for each atom: that took 40 % of this loop)
+        ehd::Bodies p;    // (each field set: zeroing the struct took a rep stos, 40 % of this loop when per atom)
         p.gap = film_gap;
-        p.n[dim_] = sgn;
         p.u = u;
         for (int d = 0; d < 3; ++d) {
+          p.n[d] = d == dim_ ? sgn : 0.0;
           p.v[d] = v[i][d];
           p.wa[d] = omega[i][d];
+          p.wb[d] = 0.0;
         }
         p.ra = radius[i];
         p.rb = 0.0;

@@ -2,7 +2,8 @@
 // benchmarks/bench_law_cxx.py): ehd_step_pairs takes the arguments of ehdcollide.dem.kernel.step_pairs
 // and loops over the pairs serially, the reduced inverses of eq. (11) formed as there; ck_auto != 0: ck auto
 // (the compiled table, ck_table.cpp; ck not read). ehd_step_contacts: whole contacts through
-// ehd::step_contact, as the pair style steps them.
+// ehd::step_contacts, as the pair style steps them.
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 
@@ -61,8 +62,8 @@ void ehd_dry_pairs(double* state, int64_t n, const int64_t* i, const int64_t* j,
     }
 }
 
-// Contacts through ehd::step_contact (the normal law, then the tangential parts: what pair_style ehd/wet does
-// per pair) over one step dt (s), the film on: records n x ehd::RECORD, updated in place; bodies n x BODY: the
+// Contacts through ehd::step_contacts (the normal law, then the tangential parts: what pair_style ehd/wet does
+// with the pairs of its list) over one step dt (s), the film on: records n x ehd::RECORD, updated in place; bodies n x BODY: the
 // fields of ehd::Bodies in their order; coeffs: the fields of ehd::TangentialCoeffs, one set for every contact;
 // tangential = 0: normal forces only. status: the normal law's.
 constexpr int BODY = 19;
@@ -77,10 +78,19 @@ void ehd_step_contacts(double* rec, int64_t n, const double* bodies, double dt, 
                     tangential != 0};
     ehd::TangentialCoeffs c;
     std::memcpy(&c, coeffs, sizeof c);
-    for (int64_t p = 0; p < n; ++p) {
-        ehd::Bodies b;
-        std::memcpy(&b, bodies + p * BODY, sizeof b);
-        status[p] = ehd::step_contact(rec + p * ehd::RECORD, b, dt, s, c);
+    const auto* b = reinterpret_cast<const ehd::Bodies*>(bodies);  // (doubles only, in order: the static_assert)
+    constexpr int CHUNK = 32;
+    double* r[CHUNK];
+    const ehd::TangentialCoeffs* cs[CHUNK];
+    long st[CHUNK];
+    for (int64_t p0 = 0; p0 < n; p0 += CHUNK) {
+        const int m = static_cast<int>(std::min<int64_t>(CHUNK, n - p0));
+        for (int k = 0; k < m; ++k) {
+            r[k] = rec + (p0 + k) * ehd::RECORD;
+            cs[k] = &c;
+        }
+        ehd::step_contacts(m, r, b + p0, dt, s, cs, st);
+        for (int k = 0; k < m; ++k) status[p0 + k] = st[k];
     }
 }
 

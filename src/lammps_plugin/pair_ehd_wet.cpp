@@ -315,6 +315,60 @@ void PairEhdWet::compute(int eflag, int vflag)
   // the records, one slot per pair of the list in its order (fix ehd/contacts), stepped in place
   contacts_->use_table(list);
   unsigned char *in_use = contacts_->in_use();
+
+  // A stepped pair's record kept or not, its bridge counted, its forces added to its atoms (and the virial).
+  auto finish = [&](double *rec, std::size_t k, int i, int j, bool i_first) {
+    in_use[k] = ehd::worth_keeping(rec);
+    if (!in_use[k]) return;
+    if (rec[ehd::REC_BRIDGE] > 0.0) {    // a pair across ranks (or periodic images) is here twice
+      const double w = j < nlocal ? 1.0 : 0.5;
+      bridge_vector_[0] += w;
+      bridge_vector_[1] += w * rec[ehd::REC_BRIDGE];
+    }
+    const double sgn = i_first ? 1.0 : -1.0;
+    const double *ti = rec + (i_first ? ehd::REC_TORQUE_A : ehd::REC_TORQUE_B);
+    const double *tj = rec + (i_first ? ehd::REC_TORQUE_B : ehd::REC_TORQUE_A);
+    double fi[3];
+    for (int d = 0; d < 3; ++d) {
+      fi[d] = sgn * rec[ehd::REC_FORCE + d];
+      f[i][d] += fi[d];
+      torque[i][d] += ti[d];
+      if (j < nlocal) {
+        f[j][d] -= fi[d];
+        torque[j][d] += tj[d];
+      }
+    }
+    if (evflag)
+      ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fi[0], fi[1], fi[2], x[i][0] - x[j][0], x[i][1] - x[j][1],
+                   x[i][2] - x[j][2]);
+  };
+
+  // The pairs in range are stepped in blocks (ehd::step_contacts: the film pairs' tangential lubrication in
+  // vector lanes), then finished one by one in the list's order: the same arithmetic as one pair at a time.
+  constexpr int BLOCK = 32;
+  struct Pending {
+    std::size_t k;
+    int i, j, a, b;
+    bool i_first;
+  };
+  Pending pending[BLOCK];
+  ehd::Bodies bodies[BLOCK];
+  double *recs[BLOCK];
+  const ehd::TangentialCoeffs *coeffs[BLOCK];
+  long status[BLOCK];
+  int m = 0;
+  auto step_block = [&]() {
+    ehd::step_contacts(m, recs, bodies, dt, settings_, coeffs, status);
+    for (int q = 0; q < m; ++q) {
+      const Pending &c = pending[q];
+      if (status[q] & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE)) bad[1] = std::min(bad[1], pair_key(tag[c.a], tag[c.b]));
+      if (status[q] & ehd::UNRESOLVED) bad[4] = std::min(bad[4], pair_key(tag[c.a], tag[c.b]));
+      if (liquid) step_bridge(recs[q], bodies[q], c.a, c.b, liquid, too_long);
+      finish(recs[q], c.k, c.i, c.j, c.i_first);
+    }
+    m = 0;
+  };
+
   const int inum = list->inum;
   std::size_t k = 0;
   for (int ii = 0; ii < inum; ++ii) {
@@ -338,7 +392,7 @@ void PairEhdWet::compute(int eflag, int vflag)
         if (rsq > reach * reach) continue;
       }
       const double r = std::sqrt(rsq);
-      ehd::Bodies p;
+      ehd::Bodies &p = bodies[m];
       double u = 0.0;
       for (int d = 0; d < 3; ++d) {
         p.n[d] = dx[d] / r;
@@ -352,48 +406,26 @@ void PairEhdWet::compute(int eflag, int vflag)
       if (!old && !(p.gap <= range + std::fabs(u) * dt)) continue;    // out of range, and stays out
       double *rec = contacts_->slot(k) + 1;
       if (!old) ehd::clear_record(rec);
-      if (!replay) {
-        for (int d = 0; d < 3; ++d) {
-          p.wa[d] = omega[a][d];
-          p.wb[d] = omega[b][d];
-        }
-        p.ra = radius[a];
-        p.rb = radius[b];
-        p.iR = 1.0 / radius[a] + 1.0 / radius[b];
-        p.im = 1.0 / rmass[a] + 1.0 / rmass[b];
-        p.cp = cp_[type[a]][type[b]];
-        const long status = ehd::step_contact(rec, p, dt, settings_, tc_[type[a]][type[b]]);
-        if (status & (ehd::SUBSTEP_LIMIT | ehd::NONFINITE))
-          bad[1] = std::min(bad[1], pair_key(tag[a], tag[b]));
-        if (status & ehd::UNRESOLVED)
-          bad[4] = std::min(bad[4], pair_key(tag[a], tag[b]));
-        if (liquid) step_bridge(rec, p, a, b, liquid, too_long);
+      if (replay) {    // no time passes: the forces of the last step again
+        finish(rec, k, i, j, i_first);
+        continue;
       }
-      in_use[k] = ehd::worth_keeping(rec);
-      if (!in_use[k]) continue;
-      if (rec[ehd::REC_BRIDGE] > 0.0) {    // a pair across ranks (or periodic images) is here twice
-        const double w = j < nlocal ? 1.0 : 0.5;
-        bridge_vector_[0] += w;
-        bridge_vector_[1] += w * rec[ehd::REC_BRIDGE];
-      }
-      const double sgn = i_first ? 1.0 : -1.0;
-      const double *ti = rec + (i_first ? ehd::REC_TORQUE_A : ehd::REC_TORQUE_B);
-      const double *tj = rec + (i_first ? ehd::REC_TORQUE_B : ehd::REC_TORQUE_A);
-      double fi[3];
       for (int d = 0; d < 3; ++d) {
-        fi[d] = sgn * rec[ehd::REC_FORCE + d];
-        f[i][d] += fi[d];
-        torque[i][d] += ti[d];
-        if (j < nlocal) {
-          f[j][d] -= fi[d];
-          torque[j][d] += tj[d];
-        }
+        p.wa[d] = omega[a][d];
+        p.wb[d] = omega[b][d];
       }
-      if (evflag)
-        ev_tally_xyz(i, j, nlocal, 0, 0.0, 0.0, fi[0], fi[1], fi[2], x[i][0] - x[j][0], x[i][1] - x[j][1],
-                     x[i][2] - x[j][2]);
+      p.ra = radius[a];
+      p.rb = radius[b];
+      p.iR = 1.0 / radius[a] + 1.0 / radius[b];
+      p.im = 1.0 / rmass[a] + 1.0 / rmass[b];
+      p.cp = cp_[type[a]][type[b]];
+      pending[m] = {k, i, j, a, b, i_first};
+      recs[m] = rec;
+      coeffs[m] = &tc_[type[a]][type[b]];
+      if (++m == BLOCK) step_block();
     }
   }
+  if (m > 0) step_block();
   bad[2] = -static_cast<bigint>(contacts_->table_bound());
   MPI_Allreduce(MPI_IN_PLACE, bad, 5, MPI_LMP_BIGINT, MPI_MIN, world);
   contacts_->note_largest(static_cast<std::size_t>(-bad[2]));

@@ -45,4 +45,9 @@ bool worth_keeping(const double *rec);
 // Steps the record over dt (s) and writes the forces into it; returns the normal law's status.
 long step_contact(double *rec, const Bodies &b, double dt, const Settings &s, const TangentialCoeffs &c);
 
+// step_contact of n contacts (records rec[k], bodies b[k], coefficients c[k]), the statuses into status[k]: the
+// same records and statuses bit for bit, the film pairs' tangential lubrication in vector lanes (tangential_steps).
+void step_contacts(int n, double *const rec[], const Bodies b[], double dt, const Settings &s,
+                   const TangentialCoeffs *const c[], long status[]);
+
 }  // namespace ehd

@@ -14,9 +14,9 @@ sub-steps per pair-step, and the share of pair-steps whose forces, statuses and 
 Then ``bed``, the per-pair work of ``bench_lammps.py``'s bed without LAMMPS: whole contacts (random normals,
 sliding and spinning at ``0.2 v_t``, approach speeds ``N(0, 0.2 v_t)``, gaps 0.05-0.9 of the cut-off, pushed by
 ``N(0, 0.002 v_t)`` a step: film pairs that stay on the fast path) recorded once through the C++
-``step_contact`` and replayed from the same start: ns per contact-step with the tangential parts, without them,
-and of the normal law alone (``ehd_step_pairs``, with its sub-steps per pair-step). ``--save FILE``: the bed's
-records after every step (``.npy``), to compare two builds bit for bit.
+``step_contacts`` (as the pair style steps its pairs) and replayed from the same start: ns per contact-step with
+the tangential parts, without them, and of the normal law alone (``ehd_step_pairs``, with its sub-steps per
+pair-step). ``--save FILE``: the bed's records after every step (``.npy``), to compare two builds bit for bit.
 """
 
 from __future__ import annotations
@@ -91,7 +91,7 @@ def bed(so, law, v_t, dt, n, steps, seed=2):
 
 
 def contacts(so, law, rec, body, dt, tangential):
-    """One step of the contacts through ``step_contact``: statuses; ``rec`` updated in place."""
+    """One step of the contacts through ``step_contacts``: statuses; ``rec`` updated in place."""
     dp = lambda a: a.ctypes.data_as(ctypes.POINTER(ctypes.c_double))
     status = np.empty(len(rec), dtype=np.int64)
     *scal, follow, max_sub = law_args(law)[2:]
@@ -119,7 +119,7 @@ def time_bed(so, law, v_t, dt, n, steps, rounds, save):
             best[name] = min(best.get(name, np.inf), seconds)
             if name == "contact" and save:
                 np.save(save, np.stack(saved))
-    print(f"bed: {n} contacts, {steps} steps; step_contact {best['contact'] / (n * steps) * 1e9:6.1f} ns/contact "
+    print(f"bed: {n} contacts, {steps} steps; step_contacts {best['contact'] / (n * steps) * 1e9:6.1f} ns/contact "
           f"(tangential off: {best['normal contact'] / (n * steps) * 1e9:6.1f}), the normal law alone "
           f"{best['normal law'] / (n * steps) * 1e9:6.1f} ns/pair, {subs / (n * steps):.3f} sub-steps per pair-step")
 

@@ -17,7 +17,6 @@ from __future__ import annotations
 import argparse
 import ctypes
 import pathlib
-import subprocess
 import sys
 import tempfile
 
@@ -26,25 +25,8 @@ from bench_law_cxx import RECORD, bed, contacts
 from bench_law_dense import setup
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests"))
-from test_law_cxx import FLAGS, PLUGIN, build, load  # noqa: E402  (the shim's build)
-
-#: ehd::TangentialPair's layout (tangential_capi.cpp checks it)
-PAIR = np.dtype([("n", "f8", 3), ("v", "f8", 3), ("wi", "f8", 3), ("wj", "f8", 3), ("ri", "f8"), ("rj", "f8"),
-                 ("phase", "i4"), ("film", "f8"), ("overlap", "f8"), ("fn", "f8"), ("damp_n", "f8")], align=True)
-assert PAIR.itemsize == 152
-
-
-def build_tangential(out_dir, extra=()):
-    """The tangential shim (``ehd_tangential_steps``) built and loaded."""
-    lib = pathlib.Path(out_dir) / "libehd_tang.so"
-    subprocess.run(["g++", *FLAGS, *extra, "-o", str(lib), str(PLUGIN / "tangential.cpp"),
-                    str(PLUGIN / "tangential_capi.cpp")], check=True, capture_output=True)
-    so = ctypes.CDLL(str(lib))
-    dp, d = ctypes.POINTER(ctypes.c_double), ctypes.c_double
-    so.ehd_tangential_steps.argtypes = [ctypes.c_int64, dp, d, d, ctypes.c_int, ctypes.c_void_p, d, dp, dp,
-                                        ctypes.c_int]
-    so.ehd_tangential_steps.restype = d
-    return so
+from test_law_cxx import FLAGS, build, load  # noqa: E402  (the law shim, its flags)
+from test_tangential_batch import PAIR, build_shim  # noqa: E402
 
 
 def steps(so, pairs, coeffs, eta, hmin, dt, hist, batched):
@@ -84,7 +66,7 @@ def main(argv=None):
     coeffs = np.tile([0.3, 0.01, 0.01, KT, 1.0, -1.0, 0.0, E_STAR], (args.pairs, 1))
     with tempfile.TemporaryDirectory() as d:
         so_law = load(build(d))
-        so = build_tangential(d, args.cxxflags.split())
+        so = build_shim(d, "g++", args.cxxflags.split())
         per_step = bed_pairs(so_law, law, v_t, dt, args.pairs, args.steps)
         if args.mixed:
             rng = np.random.default_rng(3)

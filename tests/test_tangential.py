@@ -11,8 +11,6 @@ from __future__ import annotations
 
 import ctypes
 import math
-import os
-import shutil
 import subprocess
 from pathlib import Path
 
@@ -20,6 +18,7 @@ import numpy as np
 import pytest
 
 from ehdcollide.dem import tangential as T
+from plugin_guard import require_cxx
 
 ROOT = Path(__file__).resolve().parents[1]
 ZERO = np.zeros(3)
@@ -344,11 +343,7 @@ extern "C" double ehd_wet_damp(double c, double m, double E, double R, double d,
 
 @pytest.fixture(scope="module")
 def cxx(tmp_path_factory):
-    gxx = shutil.which("g++") or shutil.which("c++")
-    if gxx is None:
-        if os.environ.get("CI"):
-            pytest.fail("no C++ compiler on CI")
-        pytest.skip("no C++ compiler")
+    gxx = require_cxx()
     d = tmp_path_factory.mktemp("tangential_cxx")
     (d / "shim.cpp").write_text(_SHIM)
     src = ROOT / "src" / "lammps_plugin"

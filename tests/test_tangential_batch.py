@@ -4,13 +4,13 @@ against n calls of ehd::tangential_step, bit for bit, through the shim src/lammp
 from __future__ import annotations
 
 import ctypes
-import os
-import shutil
+import pathlib
 import subprocess
 
 import numpy as np
 import pytest
 
+from plugin_guard import require_cxx
 from test_law_cxx import FLAGS, PLUGIN
 
 #: ehd::TangentialPair's layout (tangential_capi.cpp checks it)
@@ -18,22 +18,22 @@ PAIR = np.dtype([("n", "f8", 3), ("v", "f8", 3), ("wi", "f8", 3), ("wj", "f8", 3
                  ("phase", "i4"), ("film", "f8"), ("overlap", "f8"), ("fn", "f8"), ("damp_n", "f8")], align=True)
 
 
-@pytest.fixture(scope="module")
-def shim(tmp_path_factory):
-    gxx = shutil.which("g++") or shutil.which("c++")
-    if gxx is None:
-        if os.environ.get("CI"):
-            pytest.fail("no C++ compiler on CI")
-        pytest.skip("no C++ compiler")
-    so = tmp_path_factory.mktemp("tangential_batch") / "libtang.so"
-    subprocess.run([gxx, *FLAGS, "-o", str(so), str(PLUGIN / "tangential.cpp"), str(PLUGIN / "tangential_capi.cpp")],
-                   check=True)
+def build_shim(out_dir, cxx, extra=()):
+    """The shim (``ehd_tangential_steps``) built with ``cxx`` in ``out_dir`` and loaded, with its argument types."""
+    so = pathlib.Path(out_dir) / "libtang.so"
+    subprocess.run([cxx, *FLAGS, *extra, "-o", str(so), str(PLUGIN / "tangential.cpp"),
+                    str(PLUGIN / "tangential_capi.cpp")], check=True, capture_output=True)
     lib = ctypes.CDLL(str(so))
     dp, d = ctypes.POINTER(ctypes.c_double), ctypes.c_double
     lib.ehd_tangential_steps.argtypes = [ctypes.c_int64, dp, d, d, ctypes.c_int, ctypes.c_void_p, d, dp, dp,
                                          ctypes.c_int]
     lib.ehd_tangential_steps.restype = d
     return lib
+
+
+@pytest.fixture(scope="module")
+def shim(tmp_path_factory):
+    return build_shim(tmp_path_factory.mktemp("tangential_batch"), require_cxx())
 
 
 def _pairs(rng, n):

@@ -15,12 +15,14 @@ same ``dt`` (a twentieth of the Hertz time, which the dry step needs). The conta
   ``fix wall/gran`` with the same model for the wall;
 * ehd: ``pair_style ehd/wet`` (the wet law, tangential parts on, friction 0.3, rolling and twisting
   0.01) and ``fix ehd/wall`` for the wall;
-* ehd film no: the same with ``film no``, the dry limit. No bead of either packing touches another, so the
-  law has nothing to compute: its steps per second are the coupling's own cost (the loop over the
-  neighbour list, the contacts' records, the force scatter, the wall), a floor under the wet step's.
+* ehd film no: the same with ``film no``, the dry limit.
 
-Two packings: ``suspension`` (lattice gap 0.2 mm: the beads apart, no pair in the film) and ``bed``
-(gap 10 um: every neighbour in the film). After ``--warm`` steps each, the three instances run
+Three packings: ``suspension`` (lattice gap 0.2 mm: the beads apart, no pair in the film), ``bed`` (gap
+10 um: every neighbour in the film) and ``contact`` (gap -5 nm: every neighbour in solid contact, about the
+overlap the weight of the beads above gives). In the first two no bead touches another, so native computes
+no force and ``film no`` none either: its steps per second are the coupling's own cost (the loop over the
+neighbour list, the contacts' records, the force scatter, the wall), a floor under the wet step's; in
+``contact`` all three compute every pair's contact. After ``--warm`` steps each, the three instances run
 ``--chunk`` steps in turn, ``--repeat`` times, so that all see the same load of a shared machine; the
 steps per second of each are the median over the chunks, ``ratio`` = native / ehd steps per second
 (the wet step's cost in native steps), ``ratio_film_no`` = native / ehd film no (the floor of ``ratio``).
@@ -45,7 +47,7 @@ from ehdcollide.dem import lammps_plugin
 from ehdcollide.io.params import fluid, material
 
 R, CUTOFF = 0.5e-3, 20e-6
-GAPS = {"suspension": 0.2e-3, "bed": 10e-6}
+GAPS = {"suspension": 0.2e-3, "bed": 10e-6, "contact": -5e-9}
 MU, MU_R, MU_T = 0.3, 0.01, 0.01
 
 
@@ -125,7 +127,7 @@ def measure(packing, n, seed, warm, chunk, repeat):
 def one_count(args):
     """Both packings on the ranks this process runs on; the dict of results."""
     result = {}
-    for packing in ("suspension", "bed"):
+    for packing in GAPS:
         m = measure(packing, args.n, args.seed, args.warm, args.chunk, args.repeat)
         result[packing] = {"steps_per_s_native": round(m["native"], 2), "steps_per_s_ehd": round(m["ehd"], 2),
                            "steps_per_s_ehd_film_no": round(m["ehd_film_no"], 2),
@@ -167,18 +169,17 @@ def main(argv=None):
             print(json.dumps(result))
         return
     one = one_count(args)
-    out = {"steps_per_s_native": one["bed"]["steps_per_s_native"], "steps_per_s_ehd": one["bed"]["steps_per_s_ehd"],
-           "ratio_bed": one["bed"]["ratio"], "ratio_suspension": one["suspension"]["ratio"],
-           "ratio_bed_film_no": one["bed"]["ratio_film_no"], "n": args.n,
-           "one_rank": one}
+    out = {"steps_per_s_native": one["bed"]["steps_per_s_native"], "steps_per_s_ehd": one["bed"]["steps_per_s_ehd"]}
+    for packing in GAPS:
+        out[f"ratio_{packing}"] = one[packing]["ratio"]
+        out[f"ratio_{packing}_film_no"] = one[packing]["ratio_film_no"]
+    out.update({"n": args.n, "one_rank": one})
     if args.ranks > 1:
         more = on_ranks(args.ranks, passed)
-        out.update({f"ratio_bed_{args.ranks}_ranks": more["bed"]["ratio"],
-                    f"ratio_suspension_{args.ranks}_ranks": more["suspension"]["ratio"],
-                    f"{args.ranks}_ranks_over_one_bed": round(more["bed"]["ratio"] / one["bed"]["ratio"], 3),
-                    f"{args.ranks}_ranks_over_one_suspension":
-                        round(more["suspension"]["ratio"] / one["suspension"]["ratio"], 3),
-                    f"{args.ranks}_ranks": more})
+        for packing in GAPS:
+            out[f"ratio_{packing}_{args.ranks}_ranks"] = more[packing]["ratio"]
+            out[f"{args.ranks}_ranks_over_one_{packing}"] = round(more[packing]["ratio"] / one[packing]["ratio"], 3)
+        out[f"{args.ranks}_ranks"] = more
     print(json.dumps(out) if args.json else "\n".join(f"{k:>28}: {v}" for k, v in out.items()))
 
 

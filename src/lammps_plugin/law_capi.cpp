@@ -63,9 +63,9 @@ void ehd_dry_pairs(double* state, int64_t n, const int64_t* i, const int64_t* j,
 }
 
 // Contacts through ehd::step_contacts (the normal law, then the tangential parts: what pair_style ehd/wet does
-// with the pairs of its list) over one step dt (s), the film on: records n x ehd::RECORD, updated in place; bodies n x BODY: the
-// fields of ehd::Bodies in their order; coeffs: the fields of ehd::TangentialCoeffs, one set for every contact;
-// tangential = 0: normal forces only. status: the normal law's.
+// with the pairs of its list) over one step dt (s), the film on: records n x ehd::RECORD, updated in place;
+// bodies n x BODY: the fields of ehd::Bodies in their order; coeffs: the fields of ehd::TangentialCoeffs, one set
+// for every contact; tangential = 0: normal forces only. status: the normal law's.
 constexpr int BODY = 19;
 static_assert(sizeof(ehd::Bodies) == BODY * sizeof(double), "ehd::Bodies: doubles only");
 static_assert(sizeof(ehd::TangentialCoeffs) == 8 * sizeof(double), "ehd::TangentialCoeffs: doubles only");

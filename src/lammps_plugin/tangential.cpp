@@ -467,6 +467,16 @@ void solid(const TangentialCoeffs& cf, const TangentialPair& p, double dt, doubl
     }
 }
 
+// The solid part of a pair in solid contact; any other: no force, the history zeroed. Lubrication adds to out.
+void solid_or_none(const TangentialCoeffs& c, const TangentialPair& p, double dt, double* hist, TangentialOut& out) {
+    if (p.phase == 3 && p.overlap > 0.0) {
+        solid(c, p, dt, hist, out);
+    } else {
+        for (int k = 0; k < TANG_NHIST; ++k) hist[k] = 0.0;
+        for (int k = 0; k < 3; ++k) out.f[k] = out.ti[k] = out.tj[k] = 0.0;
+    }
+}
+
 }  // namespace
 
 void lubrication(double eta, double h, const TangentialPair& p, TangentialOut& out) {
@@ -476,12 +486,7 @@ void lubrication(double eta, double h, const TangentialPair& p, TangentialOut& o
 
 void tangential_step(const TangentialCoeffs& c, const TangentialFluid& fl, const TangentialPair& p, double dt,
                      double hist[TANG_NHIST], TangentialOut& out) {
-    if (p.phase == 3 && p.overlap > 0.0) {
-        solid(c, p, dt, hist, out);
-    } else {
-        for (int k = 0; k < TANG_NHIST; ++k) hist[k] = 0.0;
-        for (int k = 0; k < 3; ++k) out.f[k] = out.ti[k] = out.tj[k] = 0.0;
-    }
+    solid_or_none(c, p, dt, hist, out);
     if (fl.film && p.phase != 0) add_lubrication(fl.eta, std::max(p.film, fl.hmin), p, out);
 }
 
@@ -489,12 +494,7 @@ void tangential_steps(int n, const TangentialCoeffs* const c[], const Tangential
                       double dt, double* const hist[], TangentialOut out[]) {
     FilmBlock film;
     for (int k = 0; k < n; ++k) {
-        if (p[k].phase == 3 && p[k].overlap > 0.0) {
-            solid(*c[k], p[k], dt, hist[k], out[k]);
-        } else {
-            for (int d = 0; d < TANG_NHIST; ++d) hist[k][d] = 0.0;
-            for (int d = 0; d < 3; ++d) out[k].f[d] = out[k].ti[d] = out[k].tj[d] = 0.0;
-        }
+        solid_or_none(*c[k], p[k], dt, hist[k], out[k]);
         if (fl.film && p[k].phase != 0) {
             film.add(p + k, std::max(p[k].film, fl.hmin), out + k);
             if (film.m == BLOCK) film.run(fl.eta);
